@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.18)
+project(scr-studio VERSION 0.1.0 LANGUAGES C CXX)
+
+# scr-studio: camera relocalisation by full-frame scene coordinate regression (Li et al., RSS 2018).
+# Three floors, one way: engine/ (computation, one library per module) <- ui/ (ImGui panels) <- app/.
+option(SCR_BUILD_GUI "Build ui/ and scr-studio (GLFW + Dear ImGui + OpenGL 3.3)" ON)
+option(SCR_BUILD_TESTS "Build the GoogleTest suites (ctest)" ON)
+option(SCR_WITH_TORCH "Build the LibTorch modules (engine/net, engine/train) and the commands that use them" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(SCR_CCACHE ccache)
+if(SCR_CCACHE)
+  set(CMAKE_C_COMPILER_LAUNCHER ${SCR_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SCR_CCACHE})
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(ScrDependencies)
+include(ScrModule)
+
+add_subdirectory(engine)
+add_subdirectory(app)
+if(SCR_BUILD_GUI)
+  add_subdirectory(ui)
+endif()
+if(SCR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

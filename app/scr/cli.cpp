@@ -1,0 +1,178 @@
+#include "cli.h"
+
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include "core/fs.h"
+
+namespace scr::cli {
+
+Args::Args(std::string command, std::string summary) : command_(std::move(command)), summary_(std::move(summary)) {
+  flag("help", "show this help and exit");
+}
+
+Args& Args::flag(const std::string& name, const std::string& help) {
+  specs_.push_back({name, "", help, "", true});
+  return *this;
+}
+
+Args& Args::option(const std::string& name, const std::string& value_name, const std::string& help,
+                   const std::string& default_value) {
+  specs_.push_back({name, value_name, help, default_value, false});
+  return *this;
+}
+
+Args& Args::positional(const std::string& name, const std::string& help, bool required, bool many) {
+  pos_specs_.push_back({name, help, required, many});
+  return *this;
+}
+
+Args& Args::note(const std::string& text) {
+  notes_.push_back(text);
+  return *this;
+}
+
+const Args::Spec* Args::find(const std::string& name) const {
+  for (const Spec& s : specs_)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+bool Args::parse(int argc, char** argv) {
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
+      std::string name = a.substr(2), value;
+      bool inline_value = false;
+      if (size_t eq = name.find('='); eq != std::string::npos) {
+        value = name.substr(eq + 1);
+        name = name.substr(0, eq);
+        inline_value = true;
+      }
+      const Spec* s = find(name);
+      if (!s) throw UsageError("unknown option --" + name + " (see scr " + command_ + " --help)");
+      if (s->is_flag) {
+        if (inline_value) throw UsageError("option --" + name + " takes no value");
+        values_[name] = "1";
+      } else {
+        if (!inline_value) {
+          if (i + 1 >= argc) throw UsageError("option --" + name + " needs a value <" + s->value_name + ">");
+          value = argv[++i];
+        }
+        values_[name] = value;
+      }
+      if (name == "help") {
+        std::cout << help();
+        return false;
+      }
+    } else {
+      positionals_.push_back(a);
+    }
+  }
+  size_t required = 0;
+  bool many = false;
+  for (const Pos& p : pos_specs_) {
+    required += p.required;
+    many = many || p.many;
+  }
+  if (positionals_.size() < required)
+    throw UsageError("missing argument <" + pos_specs_[positionals_.size()].name + "> (see scr " + command_ + " --help)");
+  if (!many && positionals_.size() > pos_specs_.size())
+    throw UsageError("unexpected argument '" + positionals_[pos_specs_.size()] + "' (see scr " + command_ + " --help)");
+  return true;
+}
+
+bool Args::has(const std::string& name) const { return values_.count(name) > 0; }
+
+std::string Args::get(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it != values_.end()) return it->second;
+  const Spec* s = find(name);
+  return s ? s->default_value : "";
+}
+
+int Args::get_int(const std::string& name) const {
+  std::string v = get(name);
+  char* end = nullptr;
+  long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end) throw UsageError("option --" + name + ": '" + v + "' is not an integer");
+  return static_cast<int>(x);
+}
+
+uint64_t Args::get_u64(const std::string& name) const {
+  std::string v = get(name);
+  char* end = nullptr;
+  unsigned long long x = std::strtoull(v.c_str(), &end, 10);
+  if (v.empty() || *end || v[0] == '-') throw UsageError("option --" + name + ": '" + v + "' is not a non-negative integer");
+  return x;
+}
+
+double Args::get_double(const std::string& name) const {
+  std::string v = get(name);
+  char* end = nullptr;
+  double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end) throw UsageError("option --" + name + ": '" + v + "' is not a number");
+  return x;
+}
+
+std::pair<int, int> Args::get_size(const std::string& name) const {
+  std::string v = get(name);
+  if (v.empty()) return {0, 0};
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  std::istringstream in(v);
+  if (!(in >> w >> x >> h) || (x != 'x' && x != 'X') || (in >> extra) || w <= 0 || h <= 0)
+    throw UsageError("option --" + name + ": '" + v + "' is not of the form WxH (e.g. 160x120)");
+  return {w, h};
+}
+
+std::string Args::help() const {
+  std::ostringstream os;
+  os << "usage: scr " << command_;
+  for (const Pos& p : pos_specs_) os << (p.required ? " " : " [") << p.name << (p.many ? "..." : "") << (p.required ? "" : "]");
+  os << " [options]\n\n" << summary_ << "\n";
+  if (!pos_specs_.empty()) {
+    os << "\narguments:\n";
+    for (const Pos& p : pos_specs_) os << "  " << p.name << "\n      " << p.help << "\n";
+  }
+  os << "\noptions:\n";
+  for (const Spec& s : specs_) {
+    os << "  --" << s.name;
+    if (!s.is_flag) os << " " << s.value_name;
+    os << "\n      " << s.help;
+    if (!s.default_value.empty()) os << " (default: " << s.default_value << ")";
+    os << "\n";
+  }
+  for (const std::string& n : notes_) os << "\n" << n << "\n";
+  return os.str();
+}
+
+void add_scene_options(Args& args, bool with_resolution) {
+  args.option("config", "FILE", "scene config JSON (cameras, registration); default <scene>/scr_scene.json if present, else 7-Scenes values")
+      .option("registration", "MODE", "depth registration: calibrated (7-Scenes default) or none (registered depth); overrides the config")
+      .option("cache", "DIR", "cache directory for scene coordinates", default_cache_dir().string())
+      .flag("no-cache", "do not read or write the scene-coordinate cache")
+      .flag("skip-bad-frames", "warn about a bad frame (or a missing sequence) and go on instead of failing");
+  if (with_resolution) args.option("resolution", "WxH", "resample images, coordinates and intrinsics to WxH (e.g. 160x120); default native");
+}
+
+SceneOptions scene_options_from(const Args& args) {
+  SceneOptions o;
+  o.config_file = args.get("config");
+  o.registration = args.get("registration");
+  o.cache_dir = args.get("cache");
+  o.use_cache = !args.has("no-cache");
+  o.skip_bad_frames = args.has("skip-bad-frames");
+  if (!args.get("resolution").empty()) std::tie(o.width, o.height) = args.get_size("resolution");
+  return o;
+}
+
+std::vector<CommandEntry>& commands() {
+  static std::vector<CommandEntry> list;
+  return list;
+}
+
+Command::Command(const char* name, const char* summary, CommandFn fn) { commands().push_back({name, summary, fn}); }
+
+}  // namespace scr::cli

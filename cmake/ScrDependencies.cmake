@@ -1,0 +1,41 @@
+# Every third-party dependency is found here, once; modules link the imported targets by name.
+# All come from Debian bookworm packages (scripts/install-deps.sh); nothing is downloaded at build time.
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
+
+# stb (libstb-dev) ships its implementations in libstb; the engine reads images with it, not with imgcodecs.
+find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
+add_library(scr_stb INTERFACE)
+target_include_directories(scr_stb SYSTEM INTERFACE ${STB_INCLUDE_DIR})
+target_link_libraries(scr_stb INTERFACE ${STB_LIBRARY})
+
+# OpenCV as one interface target with only the components the engine may use.
+add_library(scr_opencv INTERFACE)
+target_include_directories(scr_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(scr_opencv INTERFACE opencv_core opencv_imgproc)
+add_library(scr_opencv_calib3d INTERFACE)
+target_link_libraries(scr_opencv_calib3d INTERFACE scr_opencv opencv_calib3d)
+
+if(SCR_WITH_TORCH)
+  # Debian's libtorch-dev (CPU) or a CUDA LibTorch found through CMAKE_PREFIX_PATH
+  # (e.g. `python -c 'import torch; print(torch.utils.cmake_prefix_path)'`).
+  find_package(Torch REQUIRED)
+endif()
+
+if(SCR_BUILD_GUI)
+  find_package(OpenGL REQUIRED)
+  find_package(glfw3 3.3 REQUIRED)
+  find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
+  find_library(IMGUI_LIBRARY imgui REQUIRED)
+  # Debian's libimgui-dev ships the GLFW / OpenGL3 backends as example sources: compile them from there.
+  find_path(IMGUI_BACKEND_DIR imgui_impl_glfw.cpp
+            PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH REQUIRED)
+endif()
+
+# Warnings for the project's own code only.
+add_library(scr_warnings INTERFACE)
+target_compile_options(scr_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unused-parameter)

@@ -1,0 +1,1 @@
+# engine/augment: filled in by its issue

@@ -1,0 +1,18 @@
+#include "core/json_io.h"
+
+#include "core/error.h"
+
+namespace scr {
+
+Json load_json_file(const fs::path& path) {
+  std::string text = read_file_text(path);
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    fail(path.string(), std::string("invalid JSON: ") + e.what());
+  }
+}
+
+void save_json_file(const fs::path& path, const Json& json) { write_file_atomic(path, json.dump(2) + "\n"); }
+
+}  // namespace scr

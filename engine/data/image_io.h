@@ -1,0 +1,24 @@
+// Image files without OpenCV's imgcodecs: PNG / JPEG decoding with stb_image (8- and 16-bit), PNG encoding
+// with zlib (8-bit grey / RGB / RGBA and 16-bit grey, which stb_image_write cannot do). Images are cv::Mat:
+// colour is CV_8UC3 in RGB order (not OpenCV's BGR), depth is CV_16UC1.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "core/fs.h"
+
+namespace scr {
+
+// Decodes a colour image (PNG or JPEG; grey or RGBA are converted) to CV_8UC3 RGB.
+cv::Mat read_color_image(const fs::path& path);
+// Decodes a 16-bit single-channel PNG to CV_16UC1; an 8-bit or multi-channel file is an error.
+cv::Mat read_depth_image(const fs::path& path);
+// In-memory variants; `name` is used in error messages.
+cv::Mat decode_color_image(const uint8_t* data, size_t size, const std::string& name);
+cv::Mat decode_depth_image(const uint8_t* data, size_t size, const std::string& name);
+
+// Encodes CV_8UC1 / CV_8UC3 (RGB) / CV_8UC4 (RGBA) / CV_16UC1 as PNG. zlib level 0-9.
+std::vector<uint8_t> encode_png(const cv::Mat& image, int compression_level = 3);
+void write_png(const fs::path& path, const cv::Mat& image, int compression_level = 3);
+
+}  // namespace scr

@@ -1,0 +1,30 @@
+// Ground-truth scene coordinates from depth + pose (see Registration in scene_config.h for the two modes).
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "data/scene_config.h"
+
+namespace scr {
+
+// True for 7-Scenes' invalid depth values: 0 (no reading) and 65535 (saturated / no return).
+inline bool depth_is_valid(uint16_t d) { return d != 0 && d != 65535; }
+
+// The colour camera's world_from_cam, given the pose file's camera (the depth camera in kCalibrated).
+Rigid3 color_world_from_cam(const Rigid3& world_from_file_cam, const SceneConfig& config);
+
+struct CoordinateImage {
+  cv::Mat coords;  // CV_32FC3 p_world, NaN where invalid
+  cv::Mat mask;    // CV_8UC1 255 / 0
+};
+
+// Scene coordinates for the pixels of `out_camera` (the colour camera, possibly scaled). `depth` is CV_16UC1
+// of the depth camera (kCalibrated) or of the colour camera (kNone); `color_camera` is the full-resolution
+// colour camera. Every depth point is projected into out_camera and rounded to the nearest pixel; where
+// several land on one pixel the nearest (smallest z) wins. Each valid output coordinate therefore projects
+// within 0.5 px of its pixel centre in out_camera.
+CoordinateImage compute_scene_coordinates(const cv::Mat& depth, const Rigid3& world_from_file_cam,
+                                          const SceneConfig& config, const PinholeCamera& color_camera,
+                                          const PinholeCamera& out_camera);
+
+}  // namespace scr

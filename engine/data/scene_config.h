@@ -1,0 +1,50 @@
+// How to read a scene: cameras, depth registration, depth units. 7-Scenes' values are the defaults; a scene
+// may carry `scr_scene.json` (the synthetic renderer writes one), or the user passes a config file from
+// elsewhere (datasets may be read-only). A frame may override the colour intrinsics with
+// `frame-NNNNNN.intrinsics.txt` ("fx fy cx cy", pixels at the colour image's resolution).
+#pragma once
+
+#include <string>
+
+#include "core/json_io.h"
+#include "geometry/camera.h"
+#include "geometry/rigid.h"
+
+namespace scr {
+
+enum class Registration {
+  // 7-Scenes default: depth and colour are two cameras. Each valid depth pixel is back-projected with the
+  // depth intrinsics, moved into the colour camera by color_from_depth, projected with the colour
+  // intrinsics into the nearest colour pixel (z-buffer: nearest point wins). The pose file follows the
+  // depth camera; the colour camera's pose is world_from_depth * inverse(color_from_depth).
+  kCalibrated,
+  // Depth is registered to colour: depth pixel (u, v) is colour pixel (u, v), back-projected with the
+  // colour intrinsics; the pose file is the colour camera's (synthetic scenes, registered captures).
+  kNone,
+};
+
+std::string to_string(Registration r);
+Registration registration_from_string(const std::string& s);  // "calibrated" | "none"; throws otherwise
+
+// The Kinect depth-to-colour extrinsic of the LIRIS calibration, used by published 7-Scenes pipelines:
+// p_color = color_from_depth * p_depth, metres.
+Rigid3 kinect_color_from_depth();
+
+struct SceneConfig {
+  Registration registration = Registration::kCalibrated;
+  PinholeCamera color = PinholeCamera::seven_scenes_color();  // colour camera (image size included)
+  PinholeCamera depth = PinholeCamera::seven_scenes_depth();  // depth camera; used in kCalibrated only
+  Rigid3 color_from_depth = kinect_color_from_depth();        // used in kCalibrated only
+  double depth_unit_m = 0.001;  // metres per depth PNG unit (7-Scenes: millimetres)
+  std::string color_extension;  // ".color.png" or ".color.jpg"; empty = detect per scene
+  std::string description;      // free text (the synthetic renderer records its preset and seed)
+
+  void check() const;  // throws scr::Error naming the bad field
+  Json to_json() const;
+  // Missing keys keep their defaults; `where` names the file in errors.
+  static SceneConfig from_json(const Json& json, const std::string& where);
+  static SceneConfig load(const fs::path& path);
+  void save(const fs::path& path) const;
+};
+
+}  // namespace scr

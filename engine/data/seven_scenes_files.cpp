@@ -1,0 +1,125 @@
+#include "data/seven_scenes_files.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace scr {
+namespace {
+
+// Splits on spaces, tabs, CR and LF.
+std::vector<std::string> tokens(const std::string& text) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : text) {
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
+      if (!cur.empty()) out.push_back(std::move(cur)), cur.clear();
+    } else {
+      cur.push_back(c);
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+std::string trim(const std::string& s) {
+  size_t b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  size_t e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+}  // namespace
+
+Rigid3 parse_pose_text(const std::string& text, const std::string& name, const PoseFileOptions& options) {
+  std::vector<std::string> t = tokens(text);
+  if (t.size() != 16)
+    fail(name, "a pose file holds 16 numbers (a 4x4 matrix), found " + std::to_string(t.size()) +
+                   (t.size() < 16 ? " (truncated?)" : ""));
+  Eigen::Matrix4d m;
+  for (int i = 0; i < 16; ++i) {
+    const char* s = t[i].c_str();
+    char* end = nullptr;
+    double v = std::strtod(s, &end);
+    if (end == s || *end != '\0') fail(name, "'" + t[i] + "' is not a number (entry " + std::to_string(i + 1) + ")");
+    if (!std::isfinite(v)) fail(name, "entry " + std::to_string(i + 1) + " is " + t[i] + " (not finite)");
+    m(i / 4, i % 4) = v;
+  }
+  Eigen::RowVector4d last = m.row(3);
+  if ((last - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
+    fail(name, "last row of the pose matrix must be 0 0 0 1");
+  Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+  double err = orthonormality_error(r);
+  if (err > options.max_orthonormality_error || r.determinant() <= 0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "rotation is not a rotation (max |singular value - 1| = %.3g, det = %.3g; accepted: %.3g)",
+                  err, r.determinant(), options.max_orthonormality_error);
+    fail(name, buf);
+  }
+  return Rigid3(nearest_rotation(r), m.topRightCorner<3, 1>());
+}
+
+Rigid3 read_pose_file(const fs::path& path, const PoseFileOptions& options) {
+  return parse_pose_text(read_file_text(path), path.string(), options);
+}
+
+std::string format_pose_text(const Rigid3& world_from_cam) {
+  Eigen::Matrix4d m = world_from_cam.matrix();
+  std::string out;
+  char buf[64];
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      std::snprintf(buf, sizeof buf, "%.17g", m(r, c));
+      out += buf;
+      out += c < 3 ? '\t' : '\n';
+    }
+  }
+  return out;
+}
+
+void write_pose_file(const fs::path& path, const Rigid3& world_from_cam) {
+  write_file_atomic(path, format_pose_text(world_from_cam));
+}
+
+std::string sequence_folder_name(int sequence_number) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "seq-%02d", sequence_number);
+  return buf;
+}
+
+std::vector<std::string> parse_split_text(const std::string& text, const std::string& name) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    size_t hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    line = trim(line);
+    if (line.empty()) continue;
+    const std::string prefix = "sequence";
+    bool ok = line.size() > prefix.size() && line.compare(0, prefix.size(), prefix) == 0;
+    int number = 0;
+    if (ok) {
+      std::string digits = line.substr(prefix.size());
+      ok = digits.find_first_not_of("0123456789") == std::string::npos && digits.size() <= 6;
+      if (ok) number = std::stoi(digits);
+    }
+    if (!ok || number <= 0)
+      fail(name + ":" + std::to_string(line_no), "expected a line 'sequenceN' (N >= 1), found '" + line + "'");
+    out.push_back(sequence_folder_name(number));
+  }
+  if (out.empty()) fail(name, "split file names no sequence (empty split)");
+  return out;
+}
+
+std::vector<std::string> read_split_file(const fs::path& path) {
+  if (!fs::exists(path)) fail(path.string(), "split file not found");
+  return parse_split_text(read_file_text(path), path.string());
+}
+
+}  // namespace scr

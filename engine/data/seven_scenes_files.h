@@ -1,0 +1,32 @@
+// The small text files of a 7-Scenes scene: pose files (4x4 camera-to-world, metres) and split files
+// (lines "sequenceN" meaning folder seq-0N). Spaces, tabs, CRLF, blank lines and '#' comments are accepted.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/fs.h"
+#include "geometry/rigid.h"
+
+namespace scr {
+
+struct PoseFileOptions {
+  // Rotations whose singular values are off 1 by at most this are accepted and replaced by the nearest
+  // rotation (7-Scenes' own are off by ~2e-4); beyond it the file is rejected.
+  double max_orthonormality_error = 2e-3;
+};
+
+// Parses "16 numbers, row-major, last row 0 0 0 1" into world_from_cam. `name` is used in errors.
+Rigid3 parse_pose_text(const std::string& text, const std::string& name, const PoseFileOptions& options = {});
+Rigid3 read_pose_file(const fs::path& path, const PoseFileOptions& options = {});
+// Writes the 4x4 matrix in 7-Scenes' layout (tab-separated rows, 17 significant digits, LF).
+std::string format_pose_text(const Rigid3& world_from_cam);
+void write_pose_file(const fs::path& path, const Rigid3& world_from_cam);
+
+// Parses a split file into sequence folder names ("sequence1" -> "seq-01"). Throws if a line is not of the
+// form sequenceN, or if the file names no sequence.
+std::vector<std::string> parse_split_text(const std::string& text, const std::string& name);
+std::vector<std::string> read_split_file(const fs::path& path);
+std::string sequence_folder_name(int sequence_number);  // 1 -> "seq-01"
+
+}  // namespace scr

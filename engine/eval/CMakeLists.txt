@@ -1,0 +1,1 @@
+# engine/eval: filled in by its issue

@@ -1,0 +1,3 @@
+scr_add_module(geometry
+  SOURCES camera.cpp pose_error.cpp rigid.cpp
+  DEPS Eigen3::Eigen)

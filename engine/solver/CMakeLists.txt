@@ -1,0 +1,1 @@
+# engine/solver: filled in by its issue

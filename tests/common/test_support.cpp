@@ -1,0 +1,64 @@
+#include "common/test_support.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+
+#include "core/rng.h"
+#include "data/synth.h"
+
+namespace scr::test {
+
+std::optional<fs::path> test_data_dir() {
+  const char* env = std::getenv("SCR_TEST_DATA");
+  if (!env || !*env) return std::nullopt;
+  fs::path p(env);
+  if (!fs::is_directory(p)) return std::nullopt;
+  return p;
+}
+
+TempDir::TempDir() {
+  static std::atomic<int> counter{0};
+  path_ = fs::temp_directory_path() / ("scr-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  fs::remove_all(path_);
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+fs::path small_synthetic_scene(const std::string& preset, int width, int height, int train_frames, int test_frames,
+                               uint64_t seed) {
+  static std::mutex mutex;
+  static std::map<std::string, fs::path> made;
+  static TempDir root;
+  std::lock_guard<std::mutex> lock(mutex);
+  std::string key = preset + "-" + std::to_string(width) + "x" + std::to_string(height) + "-" +
+                    std::to_string(train_frames) + "-" + std::to_string(test_frames) + "-" + std::to_string(seed);
+  if (auto it = made.find(key); it != made.end()) return it->second;
+  SynthOptions o;
+  o.preset = preset;
+  o.seed = seed;
+  o.width = width;
+  o.height = height;
+  o.train_sequences = 1;
+  o.train_frames = train_frames;
+  o.test_sequences = 1;
+  o.test_frames = test_frames;
+  fs::path dir = root.path() / key;
+  render_synthetic_scene(o, dir);
+  made[key] = dir;
+  return dir;
+}
+
+fs::path build_dir() {
+  const char* env = std::getenv("SCR_BUILD_DIR");
+  return env ? fs::path(env) : fs::current_path();
+}
+
+}  // namespace scr::test

@@ -1,0 +1,41 @@
+// Shared helpers for the test suites: the real-data folder, temporary folders, small synthetic scenes.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <optional>
+#include <string>
+
+#include "core/fs.h"
+
+namespace scr::test {
+
+// $SCR_TEST_DATA (../shared/data in CI) if set and present.
+std::optional<fs::path> test_data_dir();
+
+// Skips the current test with a message when $SCR_TEST_DATA is not set.
+#define SCR_REQUIRE_TEST_DATA(var)                                                        \
+  auto var##_opt = ::scr::test::test_data_dir();                                          \
+  if (!var##_opt) GTEST_SKIP() << "SCR_TEST_DATA is not set: skipping real-data test"; \
+  const ::scr::fs::path var = *var##_opt
+
+// A fresh empty folder below the system temp dir, removed when the object goes away.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// A small synthetic scene rendered once per test process (and reused): `preset` at width x height with
+// `train_frames` / `test_frames` in one training and one test sequence. Lives in the process's temp folder.
+fs::path small_synthetic_scene(const std::string& preset = "room", int width = 160, int height = 120,
+                               int train_frames = 12, int test_frames = 6, uint64_t seed = 7);
+
+// The binary folder of the build (for running `scr` from tests): $SCR_BUILD_DIR.
+fs::path build_dir();
+
+}  // namespace scr::test
