@@ -46,6 +46,8 @@ void ProgressBar::update(int64_t done, const std::string& extra) {
 void ProgressBar::finish(const std::string& extra) {
   if (finished_) return;
   finished_ = true;
+  // Off a terminal the last decile line may already have been printed.
+  if (!tty_ && last_decile_ == 10 && extra.empty()) return;
   draw(total_, extra, true);
 }
 

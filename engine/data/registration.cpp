@@ -13,10 +13,10 @@ Rigid3 color_world_from_cam(const Rigid3& world_from_file_cam, const SceneConfig
 }
 
 CoordinateImage compute_scene_coordinates(const cv::Mat& depth, const Rigid3& world_from_file_cam,
-                                          const SceneConfig& config, const PinholeCamera& color_camera,
+                                          const SceneConfig& config, const PinholeCamera& frame_camera,
                                           const PinholeCamera& out_camera) {
   const bool calibrated = config.registration == Registration::kCalibrated;
-  const PinholeCamera& src = calibrated ? config.depth : color_camera;
+  const PinholeCamera& src = calibrated ? config.depth : frame_camera;
   if (depth.type() != CV_16UC1) throw Error("depth image must be CV_16UC1");
   if (depth.cols != src.width || depth.rows != src.height)
     throw Error("depth image is " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) + ", expected " +

@@ -18,13 +18,13 @@ struct CoordinateImage {
   cv::Mat mask;    // CV_8UC1 255 / 0
 };
 
-// Scene coordinates for the pixels of `out_camera` (the colour camera, possibly scaled). `depth` is CV_16UC1
-// of the depth camera (kCalibrated) or of the colour camera (kNone); `color_camera` is the full-resolution
-// colour camera. Every depth point is projected into out_camera and rounded to the nearest pixel; where
+// Scene coordinates for the pixels of `out_camera` (the frame's camera, possibly scaled). `depth` is the
+// CV_16UC1 depth image; `frame_camera` is the frame's camera at full resolution: the colour camera in
+// kCalibrated, the depth camera (registered to colour) in kNone. Every depth point is projected into out_camera and rounded to the nearest pixel; where
 // several land on one pixel the nearest (smallest z) wins. Each valid output coordinate therefore projects
 // within 0.5 px of its pixel centre in out_camera.
 CoordinateImage compute_scene_coordinates(const cv::Mat& depth, const Rigid3& world_from_file_cam,
-                                          const SceneConfig& config, const PinholeCamera& color_camera,
+                                          const SceneConfig& config, const PinholeCamera& frame_camera,
                                           const PinholeCamera& out_camera);
 
 }  // namespace scr

@@ -105,9 +105,13 @@ Scene Scene::open(const fs::path& dir, const SceneOptions& options) {
   return s;
 }
 
+const PinholeCamera& Scene::full_camera() const {
+  return config_.registration == Registration::kCalibrated ? config_.color : config_.depth;
+}
+
 PinholeCamera Scene::camera() const {
-  if (options_.width == 0) return config_.color;
-  return config_.color.scaled_to(options_.width, options_.height);
+  if (options_.width == 0) return full_camera();
+  return full_camera().scaled_to(options_.width, options_.height);
 }
 
 Scene::FramePaths Scene::paths(const FrameId& id) const {
@@ -120,11 +124,11 @@ Scene::FramePaths Scene::paths(const FrameId& id) const {
   return p;
 }
 
-PinholeCamera Scene::full_color_camera(const FrameId& id) const {
+PinholeCamera Scene::full_camera(const FrameId& id) const {
   fs::path intr = paths(id).intrinsics;
   std::error_code ec;
-  if (fs::exists(intr, ec)) return parse_intrinsics_file(intr, config_.color);
-  return config_.color;
+  if (fs::exists(intr, ec)) return parse_intrinsics_file(intr, full_camera());
+  return full_camera();
 }
 
 Rigid3 Scene::load_world_from_cam(const FrameId& id) const {
@@ -147,13 +151,13 @@ Frame Scene::load(const FrameId& id) const {
   FramePaths p = paths(id);
   Frame f;
   f.id = id;
-  PinholeCamera full = full_color_camera(id);
+  PinholeCamera full = full_camera(id);
   PinholeCamera out = options_.width ? full.scaled_to(options_.width, options_.height) : full;
 
   cv::Mat color = read_color_image(p.color);
   if (color.cols != full.width || color.rows != full.height)
     fail(p.color.string(), "image is " + std::to_string(color.cols) + "x" + std::to_string(color.rows) +
-                               ", the scene's colour camera is " + std::to_string(full.width) + "x" +
+                               ", the scene's camera is " + std::to_string(full.width) + "x" +
                                std::to_string(full.height));
   if (out.width != full.width || out.height != full.height)
     cv::resize(color, f.color, cv::Size(out.width, out.height), 0, 0, cv::INTER_AREA);

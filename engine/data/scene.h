@@ -40,7 +40,10 @@ class Scene {
   std::string name() const { return dir_.filename().string(); }
   const SceneConfig& config() const { return config_; }
   const SceneOptions& options() const { return options_; }
-  // The colour camera at the output resolution (a frame may override it, see scene_config.h).
+  // The frame camera at full resolution: the colour camera (kCalibrated) or the depth camera, to which the
+  // colour image is registered (kNone). A frame may override it (see scene_config.h).
+  const PinholeCamera& full_camera() const;
+  // The same at the output resolution.
   PinholeCamera camera() const;
   const std::vector<FrameId>& frames(Split split) const { return split == Split::kTrain ? train_ : test_; }
   const std::vector<std::string>& sequences(Split split) const { return split == Split::kTrain ? train_seqs_ : test_seqs_; }
@@ -57,8 +60,8 @@ class Scene {
   // Only the colour camera's pose (cheap), and only the raw depth image (CV_16UC1, depth camera).
   Rigid3 load_world_from_cam(const FrameId& id) const;
   cv::Mat load_depth(const FrameId& id) const;
-  // The colour camera at full resolution for this frame (per-frame intrinsics file if present).
-  PinholeCamera full_color_camera(const FrameId& id) const;
+  // full_camera() for this frame (its intrinsics file if present).
+  PinholeCamera full_camera(const FrameId& id) const;
 
  private:
   Scene() = default;

@@ -58,7 +58,7 @@ Rigid3 kinect_color_from_depth() {
 
 void SceneConfig::check() const {
   check_camera(color, "color");
-  if (registration == Registration::kCalibrated) check_camera(depth, "depth");
+  check_camera(depth, "depth");
   check_range("depth_unit_m", depth_unit_m, 1e-6, 1.0);
   check_that(color_extension.empty() || color_extension == ".color.png" || color_extension == ".color.jpg",
              "color_extension", "must be \".color.png\", \".color.jpg\" or empty (detect)");
@@ -99,6 +99,11 @@ SceneConfig SceneConfig::from_json(const Json& j, const std::string& where) {
   }
   if (j.contains("color")) c.color = camera_from_json(j["color"], c.color, where + ": color");
   if (j.contains("depth")) c.depth = camera_from_json(j["depth"], c.depth, where + ": depth");
+  if (c.registration == Registration::kNone) {
+    // Registered depth: one camera. Given only one of the two, it is both.
+    if (j.contains("color") && !j.contains("depth")) c.depth = c.color;
+    if (j.contains("depth") && !j.contains("color")) c.color = c.depth;
+  }
   if (j.contains("color_from_depth")) {
     const Json& rows = j["color_from_depth"];
     Eigen::Matrix4d m;

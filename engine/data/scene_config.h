@@ -18,8 +18,12 @@ enum class Registration {
   // intrinsics into the nearest colour pixel (z-buffer: nearest point wins). The pose file follows the
   // depth camera; the colour camera's pose is world_from_depth * inverse(color_from_depth).
   kCalibrated,
-  // Depth is registered to colour: depth pixel (u, v) is colour pixel (u, v), back-projected with the
-  // colour intrinsics; the pose file is the colour camera's (synthetic scenes, registered captures).
+  // Depth is registered to colour: depth pixel (u, v) is colour pixel (u, v). The depth camera is the
+  // frame's camera: its intrinsics back-project the depth and are the frame's intrinsics, and the pose file
+  // is its pose (synthetic scenes and registered captures, where depth == colour intrinsics; a config that
+  // gives only one of `color` / `depth` uses it for both). Forced onto 7-Scenes (`--registration none`) this
+  // is the naive pipeline that ignores the registration: geometry stays consistent (585 px, depth pose)
+  // but each pixel's colour belongs to a different ray.
   kNone,
 };
 
@@ -33,7 +37,7 @@ Rigid3 kinect_color_from_depth();
 struct SceneConfig {
   Registration registration = Registration::kCalibrated;
   PinholeCamera color = PinholeCamera::seven_scenes_color();  // colour camera (image size included)
-  PinholeCamera depth = PinholeCamera::seven_scenes_depth();  // depth camera; used in kCalibrated only
+  PinholeCamera depth = PinholeCamera::seven_scenes_depth();  // depth camera (in kNone: the frame's camera)
   Rigid3 color_from_depth = kinect_color_from_depth();        // used in kCalibrated only
   double depth_unit_m = 0.001;  // metres per depth PNG unit (7-Scenes: millimetres)
   std::string color_extension;  // ".color.png" or ".color.jpg"; empty = detect per scene

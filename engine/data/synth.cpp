@@ -181,6 +181,7 @@ struct SynthWorld::Impl {
   };
   std::vector<Window> windows;
   Eigen::Vector3f light{0, 0, 2.4f};
+  bool directional_light = false;  // stairs: light from one direction, so identical steps shade identically
   // Camera region and framing for the paths.
   Eigen::Vector3d cam_centre, cam_extent;
   double pitch_centre = -0.15, pitch_amp = 0.2;
@@ -248,7 +249,8 @@ SynthWorld SynthWorld::make(const std::string& preset, uint64_t seed) {
     int landing = w->add_material(rng, 0.4f, 0.25f, 1.0f);
     w->boxes.push_back({Eigen::Vector3f(n * run, -1.2f, 0.0f), Eigen::Vector3f(5.2f, 1.2f, n * rise), landing, false});
     w->boxes.push_back({Eigen::Vector3f(-3.0f, -1.2f, 0.0f), Eigen::Vector3f(-2.6f, -0.3f, 1.0f), w->add_material(rng, 0.2f, 0.3f, 1.0f), false});
-    w->light = Eigen::Vector3f(1.2f, 0.0f, 4.0f);
+    w->light = Eigen::Vector3f(-0.3f, 0.2f, 1.0f).normalized();
+    w->directional_light = true;
     w->cam_centre = Eigen::Vector3d(1.0, 0.0, 0.0);  // height follows the steps, see camera_path
     w->cam_extent = Eigen::Vector3d(1.6, 0.5, 0.15);
     w->stairs_path = true;
@@ -298,10 +300,15 @@ SynthView SynthWorld::render(const PinholeCamera& camera, const Rigid3& world_fr
       cv::Vec3f alb = albedo(w.materials[b.material], q[a1] + off, q[a2]);
       Eigen::Vector3f n = Eigen::Vector3f::Zero();
       n[hit.axis] = hit.sign;
-      Eigen::Vector3f l = w.light - p;
-      float dist2 = l.squaredNorm();
-      float lambert = std::max(0.0f, n.dot(l) / std::sqrt(dist2));
-      float shade = 0.35f + 0.75f * lambert / (1.0f + 0.05f * dist2);
+      float shade;
+      if (w.directional_light) {
+        shade = 0.4f + 0.6f * std::max(0.0f, n.dot(w.light));
+      } else {
+        Eigen::Vector3f l = w.light - p;
+        float dist2 = l.squaredNorm();
+        float lambert = std::max(0.0f, n.dot(l) / std::sqrt(dist2));
+        shade = 0.35f + 0.75f * lambert / (1.0f + 0.05f * dist2);
+      }
       cv::Vec3f c = alb * shade * 255.0f;
       crow[u] = cv::Vec3b(cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]), cv::saturate_cast<uint8_t>(c[2]));
       float z = hit.t;

@@ -1,1 +1,8 @@
-
+# The layering rules of ../shared/docs/architecture.md, checked on the source tree: no GUI header in engine/,
+# no torch header outside engine/net, engine/train (and app/ files that must touch tensors).
+add_test(NAME architecture.engine_has_no_gui_includes
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DCHECK=gui -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
+add_test(NAME architecture.torch_only_in_net_and_train
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DCHECK=torch -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
+add_test(NAME architecture.engine_has_no_imgcodecs
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DCHECK=imgcodecs -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)

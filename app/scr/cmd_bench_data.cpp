@@ -1,0 +1,113 @@
+// scr bench data: scene-coordinate throughput (cold and cached) and the cross-frame consistency of the
+// ground-truth coordinates for both registration modes.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "cli.h"
+#include "core/json_io.h"
+#include "core/log.h"
+#include "data/consistency.h"
+#include "data/scene.h"
+#include "data/synth.h"
+
+namespace scr::cli {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int cmd_bench_data(int argc, char** argv) {
+  Args args("bench data", "Scene-coordinate throughput (frames/s, cold and cached) and cross-frame consistency of the ground truth.");
+  args.option("scene", "DIR", "scene to measure (default: a 640x480 synthetic room rendered into a temporary folder)")
+      .option("frames", "N", "frames to load for the throughput figures", "40")
+      .option("gaps", "LIST", "frame gaps of the consistency pairs (comma-separated)", "3,10,20,39")
+      .option("config", "FILE", "scene config JSON (e.g. another depth-to-colour extrinsic)")
+      .option("json", "FILE", "write the figures as JSON")
+      .option("resolution", "WxH", "resolution of the throughput figures (default native)");
+  if (!args.parse(argc, argv)) return 0;
+  fs::path scene_dir = args.get("scene");
+  fs::path tmp = fs::temp_directory_path() / ("scr-bench-data-" + std::to_string(::getpid()));
+  if (scene_dir.empty()) {
+    SynthOptions o;
+    o.train_sequences = 1;
+    o.train_frames = 40;
+    o.test_sequences = 1;
+    o.test_frames = 1;
+    render_synthetic_scene(o, tmp);
+    scene_dir = tmp;
+  }
+  Json out;
+  out["scene"] = scene_dir.string();
+  int n = args.get_int("frames");
+
+  // Throughput: cold = no cache (decode colour + depth + pose, register); fill = cold plus writing the
+  // cache; cached = colour + pose decode, coordinates from the cache.
+  SceneOptions so;
+  so.config_file = args.get("config");
+  if (!args.get("resolution").empty()) std::tie(so.width, so.height) = args.get_size("resolution");
+  so.cache_dir = tmp / "cache";
+  so.use_cache = false;
+  Scene cold = Scene::open(scene_dir, so);
+  so.use_cache = true;
+  Scene cached = Scene::open(scene_dir, so);
+  const auto& frames = cold.frames(Split::kTrain);
+  n = std::min<int>(n, static_cast<int>(frames.size()));
+  auto run = [&](const Scene& s) {
+    auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < n; ++i) s.load(frames[i]);
+    return n / seconds_since(t0);
+  };
+  double fps_cold = run(cold), fps_fill = run(cached), fps_cached = run(cached);
+  PinholeCamera cam = cold.camera();
+  std::printf("scene-coordinate throughput, %dx%d, %d frames, one thread:\n", cam.width, cam.height, n);
+  std::printf("  cold (no cache)        %7.1f frames/s\n  cold + cache write     %7.1f frames/s\n  cached                 %7.1f frames/s\n",
+              fps_cold, fps_fill, fps_cached);
+  out["throughput"] = {{"width", cam.width}, {"height", cam.height}, {"frames", n}, {"cold_fps", fps_cold},
+                       {"cold_fill_fps", fps_fill}, {"cached_fps", fps_cached}};
+
+  // Cross-frame consistency for both registration modes.
+  std::vector<int> gaps;
+  {
+    std::string g = args.get("gaps");
+    size_t pos = 0;
+    while (pos < g.size()) {
+      size_t comma = g.find(',', pos);
+      gaps.push_back(std::stoi(g.substr(pos, comma - pos)));
+      pos = comma == std::string::npos ? g.size() : comma + 1;
+    }
+  }
+  std::printf("\ncross-frame consistency (frame A's coordinates projected into frame B):\n");
+  std::printf("  %-12s %-28s %-28s %14s %12s %9s\n", "registration", "A", "B", "median 3D cm", "grey |diff|", "pixels");
+  Json rows = Json::array();
+  for (const char* mode : {"calibrated", "none"}) {
+    SceneOptions mo;
+    mo.registration = mode;
+    mo.config_file = args.get("config");
+    mo.use_cache = false;
+    Scene s = Scene::open(scene_dir, mo);
+    const auto& f = s.frames(Split::kTrain);
+    for (int gap : gaps) {
+      if (gap >= static_cast<int>(f.size())) continue;
+      Frame a = s.load(f[0]), b = s.load(f[gap]);
+      CrossFrameStats st = cross_frame_consistency(a, b);
+      std::printf("  %-12s %-28s %-28s %14.2f %12.1f %9d\n", mode, a.id.name().c_str(), b.id.name().c_str(),
+                  100 * st.median_3d_m, st.mean_abs_grey, st.pixels);
+      rows.push_back({{"registration", mode}, {"a", a.id.name()}, {"b", b.id.name()}, {"median_3d_m", st.median_3d_m},
+                      {"mean_abs_grey", st.mean_abs_grey}, {"pixels", st.pixels}});
+    }
+  }
+  out["consistency"] = rows;
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  if (!args.get("json").empty()) save_json_file(args.get("json"), out);
+  return 0;
+}
+
+Command reg("bench data", "scene-coordinate throughput and cross-frame consistency of the ground truth", cmd_bench_data);
+
+}  // namespace
+}  // namespace scr::cli

@@ -1,0 +1,127 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "common/test_support.h"
+#include "core/error.h"
+#include "core/job.h"
+#include "core/json_io.h"
+#include "core/options.h"
+#include "core/queue.h"
+#include "core/rng.h"
+
+namespace scr {
+
+TEST(core, queue_try_pop_is_fifo_and_empty_gives_nullopt) {
+  ThreadSafeQueue<int> q;
+  EXPECT_FALSE(q.try_pop().has_value());
+  q.push(1);
+  q.push(2);
+  EXPECT_EQ(q.try_pop().value(), 1);
+  EXPECT_EQ(q.try_pop().value(), 2);
+  EXPECT_FALSE(q.try_pop().has_value());
+}
+
+TEST(core, queue_hands_over_across_threads) {
+  ThreadSafeQueue<int> q;
+  std::thread producer([&] {
+    for (int i = 0; i < 1000; ++i) q.push(i);
+  });
+  int expected = 0;
+  while (expected < 1000) {
+    if (auto v = q.try_pop()) {
+      EXPECT_EQ(*v, expected++);
+    }
+  }
+  producer.join();
+}
+
+TEST(core, job_pause_resume_stop) {
+  Job job;
+  std::atomic<int> ticks{0};
+  job.start([&](Job& j) {
+    while (!j.should_stop()) {
+      j.wait_while_paused();
+      ++ticks;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  while (ticks < 5) std::this_thread::yield();
+  job.pause();
+  EXPECT_EQ(job.state(), Job::State::kPaused);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  int paused_at = ticks;
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_LE(ticks - paused_at, 1);  // at most the tick in flight when pause was requested
+  job.resume();
+  while (ticks < paused_at + 5) std::this_thread::yield();
+  job.request_stop();
+  job.join();
+  EXPECT_EQ(job.state(), Job::State::kFinished);
+}
+
+TEST(core, job_failure_keeps_message) {
+  Job job;
+  job.start([](Job&) { throw Error("broken.txt: bad"); });
+  job.join();
+  EXPECT_EQ(job.state(), Job::State::kFailed);
+  EXPECT_EQ(job.error(), "broken.txt: bad");
+}
+
+TEST(core, rng_is_deterministic_and_uniform_in_range) {
+  Rng a(42), b(42), c(43);
+  bool differs = false;
+  for (int i = 0; i < 1000; ++i) {
+    double x = a.uniform();
+    EXPECT_EQ(x, b.uniform());
+    differs = differs || x != c.uniform();
+    EXPECT_GE(x, 0.0);
+    EXPECT_LT(x, 1.0);
+  }
+  EXPECT_TRUE(differs);
+  // Mean of uniform(2, 4) over many draws is near 3.
+  Rng r(1);
+  double sum = 0;
+  for (int i = 0; i < 20000; ++i) sum += r.uniform(2, 4);
+  EXPECT_NEAR(sum / 20000, 3.0, 0.02);
+}
+
+TEST(core, check_range_names_the_option) {
+  try {
+    check_range("train.batch", 0, 1, 64);
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("train.batch"), std::string::npos);
+  }
+  EXPECT_THROW(check_range("x", std::nan(""), 0.0, 1.0), Error);
+  EXPECT_NO_THROW(check_range("x", 0.5, 0.0, 1.0));
+}
+
+TEST(core, json_file_errors_name_the_file) {
+  test::TempDir dir;
+  fs::path p = dir.path() / "bad.json";
+  write_file_atomic(p, std::string("{\"a\": 1,,}"));
+  try {
+    load_json_file(p);
+    FAIL() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos);
+  }
+  EXPECT_THROW(load_json_file(dir.path() / "missing.json"), Error);
+  Json j = {{"k", 3}};
+  save_json_file(dir.path() / "ok.json", j);
+  EXPECT_EQ(load_json_file(dir.path() / "ok.json")["k"], 3);
+}
+
+TEST(core, atomic_write_leaves_no_temporary_file) {
+  test::TempDir dir;
+  write_file_atomic(dir.path() / "sub" / "f.txt", std::string("hello"));
+  EXPECT_EQ(read_file_text(dir.path() / "sub" / "f.txt"), "hello");
+  int files = 0;
+  for (auto& e : fs::directory_iterator(dir.path() / "sub")) files += e.is_regular_file();
+  EXPECT_EQ(files, 1);
+}
+
+}  // namespace scr

@@ -1,0 +1,145 @@
+// Parsing of pose and split files, image and .npy I/O.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/test_support.h"
+#include "core/error.h"
+#include "core/rng.h"
+#include "data/frame.h"
+#include "data/image_io.h"
+#include "data/npy.h"
+#include "data/seven_scenes_files.h"
+
+namespace scr {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(data, pose_parses_tabs_and_crlf) {
+  // A real 7-Scenes pose (redkitchen seq-01 frame 150): tab-separated, CRLF, slightly non-orthonormal.
+  std::string text =
+      "  7.0352107e-001\t  3.1905547e-001\t -6.3492483e-001\t -9.1287065e-001\t\r\n"
+      " -3.7097296e-001\t  9.2696339e-001\t  5.4754097e-002\t -3.4388667e-001\t\r\n"
+      "  6.0605687e-001\t  1.9703214e-001\t  7.7053267e-001\t  7.5986093e-001\t\r\n"
+      "  0.0000000e+000\t  0.0000000e+000\t  0.0000000e+000\t  1.0000000e+000\t\r\n";
+  Rigid3 pose = parse_pose_text(text, "frame.pose.txt");
+  EXPECT_NEAR(pose.translation.y(), -0.34388667, 1e-12);
+  EXPECT_LT(orthonormality_error(pose.rotation), 1e-12);  // projected to the nearest rotation
+  EXPECT_NEAR(pose.rotation(0, 0), 0.70352107, 1e-3);
+  // Spaces and LF give the same.
+  std::string spaces = text;
+  for (char& c : spaces) c = (c == '\t') ? ' ' : c;
+  spaces.erase(std::remove(spaces.begin(), spaces.end(), '\r'), spaces.end());
+  EXPECT_LT((parse_pose_text(spaces, "p").matrix() - pose.matrix()).norm(), 1e-15);
+}
+
+TEST(data, pose_rejects_bad_files_with_the_file_name) {
+  std::string ident = "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n";
+  EXPECT_NO_THROW(parse_pose_text(ident, "a.pose.txt"));
+  EXPECT_NE(error_of([] { parse_pose_text("1 0 0 0\n0 1 0 0\n0 0 1", "t.pose.txt"); }).find("t.pose.txt"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_pose_text("1 0 0 0\n0 1 0 0\n0 0 1 0\n", "t.pose.txt"); }).find("truncated"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_pose_text("1 0 0 nan\n0 1 0 0\n0 0 1 0\n0 0 0 1", "n.pose.txt"); }).find("not finite"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_pose_text("1 0 0 x\n0 1 0 0\n0 0 1 0\n0 0 0 1", "x.pose.txt"); }).find("not a number"),
+            std::string::npos);
+  EXPECT_FALSE(error_of([] { parse_pose_text("1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 1 1", "r.pose.txt"); }).empty());
+  // 2e-4 off orthonormal (as the dataset's own) is accepted; 1e-2 is rejected.
+  EXPECT_NO_THROW(parse_pose_text("1.0002 0 0 0\n0 0.9998 0 0\n0 0 1 0\n0 0 0 1", "ok.pose.txt"));
+  std::string far = error_of([] { parse_pose_text("1.01 0 0 0\n0 0.99 0 0\n0 0 1 0\n0 0 0 1", "far.pose.txt"); });
+  EXPECT_NE(far.find("far.pose.txt"), std::string::npos);
+  EXPECT_NE(far.find("not a rotation"), std::string::npos);
+  // A reflection is not a rotation either.
+  EXPECT_FALSE(error_of([] { parse_pose_text("-1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1", "m.pose.txt"); }).empty());
+}
+
+TEST(data, pose_file_round_trip) {
+  test::TempDir dir;
+  Rigid3 p(rotation_from_axis_angle(Eigen::Vector3d(0.3, -0.2, 1.0)), Eigen::Vector3d(0.1, -2.0, 3.3));
+  write_pose_file(dir.path() / "p.pose.txt", p);
+  Rigid3 q = read_pose_file(dir.path() / "p.pose.txt");
+  EXPECT_LT((p.matrix() - q.matrix()).norm(), 1e-14);
+}
+
+TEST(data, split_file_accepts_crlf_comments_blank_lines) {
+  auto seqs = parse_split_text("# training\r\nsequence1\r\n\r\n  sequence12  # twelfth\r\nsequence3", "TrainSplit.txt");
+  ASSERT_EQ(seqs.size(), 3u);
+  EXPECT_EQ(seqs[0], "seq-01");
+  EXPECT_EQ(seqs[1], "seq-12");
+  EXPECT_EQ(seqs[2], "seq-03");
+}
+
+TEST(data, split_file_errors) {
+  EXPECT_NE(error_of([] { parse_split_text("# nothing\n\n", "TestSplit.txt"); }).find("empty split"), std::string::npos);
+  std::string e = error_of([] { parse_split_text("sequence1\nseq2\n", "TestSplit.txt"); });
+  EXPECT_NE(e.find("TestSplit.txt:2"), std::string::npos);
+  EXPECT_NE(e.find("seq2"), std::string::npos);
+  EXPECT_FALSE(error_of([] { parse_split_text("sequence0\n", "s"); }).empty());
+}
+
+TEST(data, frame_id_parse_and_name) {
+  FrameId id = FrameId::parse("seq-01/frame-000150");
+  EXPECT_EQ(id.sequence, "seq-01");
+  EXPECT_EQ(id.number, 150);
+  EXPECT_EQ(id.name(), "seq-01/frame-000150");
+  EXPECT_EQ(FrameId::parse("seq-02/frame-000007.color.png").number, 7);
+  EXPECT_EQ(FrameId::parse("3/42").name(), "seq-03/frame-000042");
+  EXPECT_THROW(FrameId::parse("frame-000150"), Error);
+}
+
+TEST(data, png_round_trip_8_and_16_bit) {
+  test::TempDir dir;
+  Rng rng(3);
+  cv::Mat color(37, 53, CV_8UC3), depth(37, 53, CV_16UC1);
+  for (int i = 0; i < color.rows * color.cols * 3; ++i) color.data[i] = static_cast<uint8_t>(rng.below(256));
+  for (int i = 0; i < depth.rows * depth.cols; ++i) depth.ptr<uint16_t>()[i] = static_cast<uint16_t>(rng.below(65536));
+  write_png(dir.path() / "c.png", color);
+  write_png(dir.path() / "d.png", depth);
+  cv::Mat c2 = read_color_image(dir.path() / "c.png"), d2 = read_depth_image(dir.path() / "d.png");
+  EXPECT_EQ(cv::norm(color, c2, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(depth, d2, cv::NORM_INF), 0);
+  // An 8-bit file is not a depth image.
+  std::string e = error_of([&] { read_depth_image(dir.path() / "c.png"); });
+  EXPECT_NE(e.find("16-bit"), std::string::npos);
+}
+
+TEST(data, truncated_and_corrupt_images_are_errors_naming_the_file) {
+  test::TempDir dir;
+  cv::Mat depth(48, 64, CV_16UC1, cv::Scalar(1234));
+  std::vector<uint8_t> png = encode_png(depth);
+  write_file_atomic(dir.path() / "trunc.depth.png", png.data(), png.size() / 2);
+  EXPECT_NE(error_of([&] { read_depth_image(dir.path() / "trunc.depth.png"); }).find("trunc.depth.png"), std::string::npos);
+  write_file_atomic(dir.path() / "junk.color.png", std::string("this is not an image"));
+  EXPECT_NE(error_of([&] { read_color_image(dir.path() / "junk.color.png"); }).find("junk.color.png"), std::string::npos);
+  write_file_atomic(dir.path() / "empty.color.png", std::string());
+  EXPECT_NE(error_of([&] { read_color_image(dir.path() / "empty.color.png"); }).find("empty"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_color_image(dir.path() / "missing.color.png"); }).find("missing.color.png"), std::string::npos);
+}
+
+TEST(data, npy_round_trip_and_header) {
+  test::TempDir dir;
+  cv::Mat coords(5, 7, CV_32FC3);
+  for (int i = 0; i < 5 * 7 * 3; ++i) coords.ptr<float>()[i] = 0.5f * i;
+  coords.at<cv::Vec3f>(2, 3) = cv::Vec3f(NAN, NAN, NAN);
+  write_npy(dir.path() / "c.npy", coords);
+  std::string bytes = read_file_text(dir.path() / "c.npy");
+  EXPECT_EQ(bytes.substr(1, 5), "NUMPY");
+  EXPECT_NE(bytes.find("'shape': (5, 7, 3)"), std::string::npos);
+  size_t header_len = static_cast<uint8_t>(bytes[8]) | (static_cast<uint8_t>(bytes[9]) << 8);
+  EXPECT_EQ((10 + header_len) % 64, 0u);
+  cv::Mat back = read_npy(dir.path() / "c.npy");
+  ASSERT_EQ(back.type(), CV_32FC3);
+  EXPECT_TRUE(std::isnan(back.at<cv::Vec3f>(2, 3)[0]));
+  EXPECT_EQ(back.at<cv::Vec3f>(4, 6)[2], coords.at<cv::Vec3f>(4, 6)[2]);
+}
+
+}  // namespace scr
