@@ -1,4 +1,6 @@
 // Data commands: scr synth, scr scene info, scr coords.
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -6,6 +8,7 @@
 #include <mutex>
 
 #include "cli.h"
+#include "core/error.h"
 #include "core/json_io.h"
 #include "core/log.h"
 #include "core/progress.h"
@@ -29,6 +32,7 @@ int cmd_synth(int argc, char** argv) {
       .option("test-frames", "N", "frames per test sequence", std::to_string(d.test_frames))
       .option("max-range", "M", "depth beyond this many metres is 65535 (no return)", "5")
       .option("threads", "N", "render threads (0 = all cores)", "0")
+      .flag("force", "replace --out if it already exists")
       .note("The scene gets scr_scene.json (registration none: depth is registered to colour).");
   if (!args.parse(argc, argv)) return 0;
   if (args.get("out").empty()) throw UsageError("--out DIR is required");
@@ -43,14 +47,32 @@ int cmd_synth(int argc, char** argv) {
   o.max_range_m = args.get_double("max-range");
   o.threads = args.get_int("threads");
   o.check();
+  // Render next to the destination and rename at the end: an interrupted render never looks like a scene.
+  fs::path out = fs::absolute(args.get("out")).lexically_normal();
+  if (out.filename().empty()) out = out.parent_path();
+  std::error_code ec;
+  if (fs::exists(out, ec) && !args.has("force"))
+    throw Error(out.string() + ": already exists (use --force to replace it)");
+  fs::path partial = out;
+  partial += ".partial-" + std::to_string(::getpid());
+  fs::remove_all(partial, ec);
   int total = o.train_sequences * o.train_frames + o.test_sequences * o.test_frames;
   ProgressBar bar("synth " + o.preset, total);
   std::mutex m;
-  SynthReport r = render_synthetic_scene(o, args.get("out"), [&](int done, int) {
-    std::lock_guard<std::mutex> lock(m);
-    bar.update(done);
-  });
+  SynthReport r;
+  try {
+    r = render_synthetic_scene(o, partial, [&](int done, int) {
+      std::lock_guard<std::mutex> lock(m);
+      bar.update(done);
+    });
+  } catch (...) {
+    fs::remove_all(partial, ec);
+    throw;
+  }
   bar.finish();
+  if (fs::exists(out, ec)) fs::remove_all(out);
+  fs::rename(partial, out, ec);
+  if (ec) fail(out.string(), "cannot move the rendered scene into place (" + ec.message() + ")");
   std::printf("rendered %d frames (%dx%d) into %s in %.1f s\n", r.frames, o.width, o.height, args.get("out").c_str(), r.seconds);
   return 0;
 }
