@@ -1,0 +1,134 @@
+#include "eval/oracle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/options.h"
+#include "core/rng.h"
+
+namespace scr {
+
+void OracleOptions::check() const {
+  check_range("noise_px", noise_px, 0.0, 1e4);
+  check_range("noise_m", noise_m, 0.0, 1e3);
+  check_range("outlier_ratio", outlier_ratio, 0.0, 1.0);
+  check_that(outlier_mode == "box" || outlier_mode == "shuffle", "outlier_mode",
+             "must be box or shuffle, not '" + outlier_mode + "'");
+  grid.check();
+  solver.check();
+  thresholds.check();
+  histograms.check();
+}
+
+std::vector<FrameEvaluation> OracleRun::evaluations() const {
+  std::vector<FrameEvaluation> out;
+  for (const OracleFrame& f : frames) out.push_back(f.evaluation);
+  return out;
+}
+
+std::vector<PoseEstimate> OracleRun::estimates() const {
+  std::vector<PoseEstimate> out;
+  for (const OracleFrame& f : frames) out.push_back(f.estimate);
+  return out;
+}
+
+int perturb_correspondences(std::vector<Correspondence>& c, const OracleOptions& o, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<int> valid;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (size_t i = 0; i < c.size(); ++i) {
+    if (!is_usable(c[i])) continue;
+    valid.push_back(static_cast<int>(i));
+    lo = lo.cwiseMin(c[i].p_world);
+    hi = hi.cwiseMax(c[i].p_world);
+  }
+  for (int i : valid) {
+    if (o.noise_px > 0) c[i].pixel += o.noise_px * Eigen::Vector2d(rng.normal(), rng.normal());
+    if (o.noise_m > 0) c[i].p_world += o.noise_m * Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal());
+  }
+  const int n = static_cast<int>(valid.size());
+  const int outliers = static_cast<int>(std::lround(o.outlier_ratio * n));
+  if (outliers == 0) return 0;
+  // The outliers' positions: a uniform subset (partial Fisher-Yates); their new points from the originals.
+  std::vector<Eigen::Vector3d> original(n);
+  for (int k = 0; k < n; ++k) original[k] = c[valid[k]].p_world;
+  std::vector<int> order(n);
+  for (int k = 0; k < n; ++k) order[k] = k;
+  for (int k = 0; k < outliers; ++k) {
+    std::swap(order[k], order[k + rng.below(static_cast<uint64_t>(n - k))]);
+    Correspondence& target = c[valid[order[k]]];
+    if (o.outlier_mode == "shuffle" && n > 1) {
+      int other = static_cast<int>(rng.below(static_cast<uint64_t>(n - 1)));
+      if (other >= order[k]) ++other;
+      target.p_world = original[other];
+    } else {
+      target.p_world = {rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()), rng.uniform(lo.z(), hi.z())};
+    }
+  }
+  return outliers;
+}
+
+OracleRun localize_oracle(const Scene& scene, const OracleOptions& options,
+                          const std::function<void(int, int)>& progress) {
+  options.check();
+  OracleRun run;
+  run.scene = scene.name();
+  const std::vector<FrameId>& ids = scene.frames(Split::kTest);
+  const int total = static_cast<int>(ids.size());
+  const uint64_t noise_seed = Rng::derive(options.seed, 1), solver_seed = Rng::derive(options.seed, 2);
+  for (int i = 0; i < total; ++i) {
+    const FrameId& id = ids[i];
+    std::optional<Frame> frame = scene.load_or_skip(id);
+    if (!frame) {
+      if (progress) progress(i + 1, total);
+      continue;
+    }
+    // The frame camera at full resolution: pixels of the correspondences are in its units.
+    const PinholeCamera image_camera = scene.full_camera(id);
+    std::vector<Correspondence> corr = grid_correspondences(frame->coords, frame->camera, image_camera, options.grid);
+    OracleFrame of;
+    for (const Correspondence& c : corr) of.correspondences += is_usable(c);
+    of.outliers = perturb_correspondences(corr, options, Rng::derive(noise_seed, static_cast<uint64_t>(i)));
+    SolverResult r = solve_pose(corr, image_camera, options.solver, Rng::derive(solver_seed, static_cast<uint64_t>(i)));
+    of.status = r.status;
+    of.reason = r.reason;
+    of.timings = r.timings;
+    of.evaluation = evaluate_frame(id.name(), r.success, r.world_from_cam, frame->world_from_cam, r.inlier_count,
+                                   r.timings.total_ms, options.thresholds);
+    of.estimate.image = id.sequence + "/" + scene.paths(id).color.filename().string();
+    of.estimate.cam_from_world = r.cam_from_world;
+    run.frames.push_back(std::move(of));
+    if (progress) progress(i + 1, total);
+  }
+  std::vector<FrameEvaluation> evals = run.evaluations();
+  run.summary = summarize_poses(run.scene, evals, options.thresholds);
+  run.histograms = error_histograms(evals, options.histograms);
+  return run;
+}
+
+void write_oracle_report(const fs::path& dir, const OracleRun& run, const OracleOptions& options) {
+  fs::create_directories(dir);
+  write_frames_csv(dir / "frames.csv", run.evaluations());
+  write_file_atomic(dir / "summary.txt", format_summary_table({run.summary}));
+  Json j;
+  j["scene"] = run.scene;
+  j["summary"] = summary_to_json(run.summary);
+  j["histograms"] = histograms_to_json(run.histograms);
+  j["oracle"] = {{"noise_px", options.noise_px},
+                 {"noise_m", options.noise_m},
+                 {"outlier_ratio", options.outlier_ratio},
+                 {"outlier_mode", options.outlier_mode},
+                 {"seed", options.seed},
+                 {"grid", {options.grid.cols, options.grid.rows}}};
+  j["solver"] = {{"hypotheses", options.solver.hypotheses},
+                 {"inlier_threshold_px", options.solver.inlier_threshold_px},
+                 {"refinement_steps", options.solver.refinement_steps},
+                 {"refinement_max_inliers", options.solver.refinement_max_inliers},
+                 {"refinement_min_inliers", options.solver.refinement_min_inliers},
+                 {"threads", options.solver.threads}};
+  save_json_file(dir / "summary.json", j);
+  write_pose_estimates(dir / "poses.txt", run.estimates());
+}
+
+}  // namespace scr

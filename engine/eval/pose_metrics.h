@@ -1,0 +1,82 @@
+// Pose metrics as the paper reports them: per frame the rotation error (degrees) and translation error
+// (metres, camera centres) against the ground truth; per scene the medians and the share of frames within
+// 5 cm and 5 degrees; "Complete" over several scenes, frame-weighted; cumulative error histograms (Figure 3).
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "geometry/rigid.h"
+
+namespace scr {
+
+struct PoseThresholds {
+  double translation_m = 0.05;  // a frame is localised when within both thresholds (the paper: 5 cm, 5 degrees)
+  double rotation_deg = 5.0;
+
+  void check() const;
+};
+
+struct FrameEvaluation {
+  std::string frame;     // e.g. "seq-02/frame-000190"
+  bool success = false;  // the solver returned a pose
+  // Errors of the estimate (world_from_cam, nearest rotations via SVD: geometry/pose_error.h); +inf on failure.
+  double rotation_deg = std::numeric_limits<double>::infinity();
+  double translation_m = std::numeric_limits<double>::infinity();
+  bool within = false;  // success and both errors within the thresholds
+  int inliers = 0;      // the solver's final inlier count
+  double time_ms = 0;   // the solver's wall time for this frame
+  Rigid3 world_from_cam_est;
+  Rigid3 world_from_cam_gt;
+};
+
+// Scores one frame. When !success the errors are +inf and within is false.
+FrameEvaluation evaluate_frame(const std::string& frame, bool success, const Rigid3& world_from_cam_est,
+                               const Rigid3& world_from_cam_gt, int inliers, double time_ms,
+                               const PoseThresholds& thresholds = {});
+
+struct PoseSummary {
+  std::string name;  // scene name, or "Complete"
+  int frames = 0;
+  int solved = 0;                  // frames where the solver returned a pose
+  int within = 0;                  // frames within the thresholds
+  double within_share = 0;         // within / frames (0 for no frames)
+  double median_rotation_deg = 0;  // medians over all frames, failures counted as +inf (NaN for no frames)
+  double median_translation_m = 0;
+  double median_time_ms = 0;
+  double mean_inliers = 0;
+  PoseThresholds thresholds;
+};
+
+// Median of a list (mean of the two middle values for an even count); NaN for an empty list.
+double median(std::vector<double> values);
+
+PoseSummary summarize_poses(const std::string& name, const std::vector<FrameEvaluation>& frames,
+                            const PoseThresholds& thresholds = {});
+// "Complete" of the paper's tables: all frames of all scenes pooled, so each frame weighs the same.
+PoseSummary summarize_complete(const std::vector<std::vector<FrameEvaluation>>& scenes,
+                               const PoseThresholds& thresholds = {});
+
+// share[i] = share of the values <= edges[i]; edges = max_value * (i + 1) / bins for i < bins. Non-finite
+// values (failed frames) never count, so the curve of a scene with failures stays below 1.
+struct CumulativeHistogram {
+  std::vector<double> edges;
+  std::vector<double> share;
+};
+CumulativeHistogram cumulative_histogram(const std::vector<double>& values, double max_value, int bins);
+
+struct HistogramOptions {
+  double max_translation_m = 0.5;  // x-axis ranges of the two curves of Figure 3
+  double max_rotation_deg = 20.0;
+  int bins = 100;
+
+  void check() const;
+};
+struct ErrorHistograms {
+  CumulativeHistogram translation_m;
+  CumulativeHistogram rotation_deg;
+};
+ErrorHistograms error_histograms(const std::vector<FrameEvaluation>& frames, const HistogramOptions& options = {});
+
+}  // namespace scr

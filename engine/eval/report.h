@@ -1,0 +1,47 @@
+// Report files of an evaluation: the per-frame CSV, the summary table (text and JSON, with the cumulative
+// histograms), and the estimated poses in the text format of the public 7-Scenes pseudo-ground-truth
+// evaluation (Brachmann et al., ICCV 2021): one line per image "name qw qx qy qz tx ty tz", where (q, t) is
+// cam_from_world (world-to-camera, COLMAP's convention: p_cam = R(q) p_world + t), qw >= 0.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/fs.h"
+#include "core/json_io.h"
+#include "eval/coordinate_metrics.h"
+#include "eval/pose_metrics.h"
+
+namespace scr {
+
+// CSV with a header: frame,success,within,rotation_deg,translation_m,inliers,time_ms and the estimated
+// world_from_cam as tx,ty,tz,qw,qx,qy,qz (camera-to-world; errors "inf" on failure).
+std::string format_frames_csv(const std::vector<FrameEvaluation>& frames);
+void write_frames_csv(const fs::path& path, const std::vector<FrameEvaluation>& frames);
+
+// A fixed-width table, one row per summary: frames, solved, within (share and count), medians, time, inliers.
+std::string format_summary_table(const std::vector<PoseSummary>& summaries);
+Json summary_to_json(const PoseSummary& summary);  // non-finite numbers become null
+Json histograms_to_json(const ErrorHistograms& histograms);
+Json coordinate_accuracy_to_json(const CoordinateAccuracy& accuracy);
+
+// The unit quaternion (w, x, y, z) of a rotation (taken to the nearest rotation first), with w >= 0.
+Eigen::Vector4d quaternion_wxyz(const Eigen::Matrix3d& rotation);
+Eigen::Matrix3d rotation_from_quaternion_wxyz(const Eigen::Vector4d& q);  // q need not be normalised
+
+struct PoseEstimate {
+  std::string image;      // e.g. "seq-02/frame-000190.color.png"
+  Rigid3 cam_from_world;  // world-to-camera
+};
+
+// "seq-02/frame-000190.color.png qw qx qy qz tx ty tz" with 9 decimals; no newline.
+std::string format_pose_estimate(const PoseEstimate& estimate);
+std::string format_pose_estimates(const std::vector<PoseEstimate>& estimates);  // one line each, LF
+// Parses that format (extra columns after the 8th are ignored, '#' lines and blank lines skipped). Throws
+// scr::Error("<name>:<line>: ...") on a malformed line.
+std::vector<PoseEstimate> parse_pose_estimates(const std::string& text, const std::string& name);
+void write_pose_estimates(const fs::path& path, const std::vector<PoseEstimate>& estimates);
+std::vector<PoseEstimate> read_pose_estimates(const fs::path& path);
+
+}  // namespace scr
