@@ -1,0 +1,147 @@
+// Data augmentation of the paper's section 3.3, mixed per sample: a random 2D affine warp of the image and
+// its labels (pose and intrinsics unchanged), a random rigid perturbation of the camera with the frame's
+// scene points re-projected into the new view (3D), or the original. The sampler (options + Rng -> params)
+// is apart from the warps (frame + params -> frame) so the Studio can show and edit what was drawn.
+// Pure functions: no globals (the 3D warp's scratch is thread_local), so training workers call them in
+// parallel. Conventions in full: docs/augmentation.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "core/json_io.h"
+#include "core/rng.h"
+#include "data/frame.h"
+#include "geometry/rigid.h"
+
+namespace scr {
+
+enum class AugmentMode { kOriginal, k2d, k3d };
+std::string to_string(AugmentMode mode);                        // "original" | "2d" | "3d"
+AugmentMode augment_mode_from_string(const std::string& text);  // throws scr::Error otherwise
+
+// Every range and probability of the augmentation. Defaults are the paper's (section 3.3). JSON keys are the
+// field names; the training config and the Studio embed this object.
+struct AugmentOptions {
+  // 2D: affine transform about the image centre.
+  double translation_x_max = 0.2;  // t_x uniform in [-this, this] times the image width (pixels); [0, 1]
+  double translation_y_max = 0.2;  // t_y uniform in [-this, this] times the image height; [0, 1]
+  double rotation_max_deg = 45.0;  // in-plane rotation uniform in [-this, this] degrees; [0, 180]
+  double scale_min = 0.7;          // scale uniform in [scale_min, scale_max]; both in [0.05, 20], min <= max
+  double scale_max = 1.5;
+
+  // 3D: rigid perturbation of the camera. Axis and translation direction uniform on the unit sphere.
+  double angle_min_deg = 0.0;  // rotation angle uniform in [min, max] degrees; both in [0, 180]
+  double angle_max_deg = 60.0;
+  double translation_min_m = 0.0;  // translation length uniform in [min, max] metres (paper: 0-200 mm); [0, 10]
+  double translation_max_m = 0.2;
+
+  // The mix per sample; each in [0, 1], summing to 1 (within 1e-6).
+  double p_2d = 0.4;
+  double p_3d = 0.5;
+  double p_original = 0.1;
+
+  // 3D re-projection details (not in the paper).
+  double near_m = 0.01;              // points at depth <= this (metres) in the new camera are dropped; [1e-6, 100]
+  double splat_max_radius_px = 3.0;  // cap on a point's splat half-extent, pixels (0: no hole closing); [0, 32]
+  double splat_depth_ratio = 0.05;   // neighbours whose new depths differ by more than this fraction are
+                                     // different surfaces (no splat bridges them; a splat overwrites a pixel
+                                     // only if it is nearer by more than this); [0, 10]
+
+  void check() const;  // throws scr::Error naming the field and its allowed range
+  Json to_json() const;
+  // Missing keys keep their defaults; an unknown key is an error naming it; `where` names the file.
+  static AugmentOptions from_json(const Json& json, const std::string& where = "augment options");
+};
+
+// 2D parameters. Pixel-centre coordinates (pixel (0, 0) covers [-0.5, 0.5]^2), x right, y down; the image
+// centre is c = ((W - 1) / 2, (H - 1) / 2). Forward map, source pixel p to output pixel:
+//   p' = c + t + s * R(theta) * (p - c),  t = (translation_x * W, translation_y * H),
+//   R(theta) = [cos -sin; sin cos]  (positive theta turns the content clockwise on screen, y being down).
+// The warp samples output pixel p' at src_from_out(p') (the inverse map).
+struct Affine2dParams {
+  double translation_x = 0.0;  // fraction of the width; +: content moves right
+  double translation_y = 0.0;  // fraction of the height; +: content moves down
+  double rotation_deg = 0.0;   // theta, degrees
+  double scale = 1.0;          // s; > 1 magnifies about the image centre
+
+  // 2x3 matrices [A | b] acting on (x, y, 1) for a width x height image.
+  Eigen::Matrix<double, 2, 3> out_from_src(int width, int height) const;
+  Eigen::Matrix<double, 2, 3> src_from_out(int width, int height) const;
+};
+
+// 3D parameters: the perturbation delta = cam_from_newcam (maps points of the new camera into the original
+// camera's frame). Its rotation turns by angle_deg about rotation_axis, its translation is
+// translation_m * translation_direction; both vectors unit and expressed in the original camera frame, so
+// the new camera's centre sits at that translation in the original camera's frame. The new pose is
+//   world_from_newcam = world_from_cam * delta.
+struct Perturb3dParams {
+  Eigen::Vector3d rotation_axis = Eigen::Vector3d::UnitZ();
+  double angle_deg = 0.0;
+  Eigen::Vector3d translation_direction = Eigen::Vector3d::UnitZ();
+  double translation_m = 0.0;
+
+  Rigid3 delta() const;  // cam_from_newcam
+};
+
+// One sample's draw. Both the 2D and the 3D parameters are always drawn (fixed number of draws per seed),
+// so a seed gives the same geometry whatever the mix probabilities; only `mode`'s part is applied.
+struct AugmentParams {
+  AugmentMode mode = AugmentMode::kOriginal;
+  Affine2dParams affine;                     // applied when mode == k2d
+  std::array<uint8_t, 3> fill_rgb{0, 0, 0};  // 2D: the one colour of every pixel without a source
+  Perturb3dParams perturb;                   // applied when mode == k3d
+  uint64_t noise_seed = 0;                   // 3D: seeds the per-pixel noise colour of unreached pixels
+
+  Json to_json() const;  // for labels, the CLI's record and the Studio
+};
+
+// What the 3D re-projection did (counts of source points and of output pixels).
+struct Reproject3dStats {
+  int points = 0;            // valid source points
+  int behind = 0;            // dropped: depth <= near_m in the new camera
+  int outside = 0;           // in front but projecting outside the image
+  int exact_pixels = 0;      // output pixels holding a source point itself (it projects into the pixel)
+  int splat_pixels = 0;      // output pixels filled by a splat (coordinate re-derived on the pixel's ray)
+  int unreached_pixels = 0;  // output pixels no point reaches (noise colour, invalid)
+};
+
+// Draws one sample's parameters from `rng` (13 draws: mode, 4 affine, fill, 6 perturbation, noise seed).
+// options.check() is the caller's job (sample_augment_params does not validate).
+AugmentParams sample_augment_params(const AugmentOptions& options, Rng& rng);
+
+// The 2D warp. Output pixel p' has a source when (x, y) = src_from_out(p') lies in the image,
+// -0.5 <= x < W - 0.5 and -0.5 <= y < H - 0.5. Colour: bilinear at (x, y) (cv::warpAffine, replicated
+// border) where there is a source, exactly fill_rgb where there is none. Coordinates and mask: nearest,
+// exactly: the source pixel (floor(x + 0.5), floor(y + 0.5)) if there is a source and it is valid there;
+// otherwise mask 0, coordinates NaN. Pose, intrinsics and id unchanged.
+Frame augment_2d(const Frame& sample, const Affine2dParams& params, const std::array<uint8_t, 3>& fill_rgb);
+
+// The 3D re-projection with the same intrinsics: every valid p_world is projected into the new camera
+// (world_from_newcam = world_from_cam * delta) to its nearest pixel with a z-buffer (nearest point wins;
+// depth <= near_m dropped). Pinholes where the new view is closer are closed by splats: each point also
+// covers an axis-aligned box of half-extent 0.5 * (|a| + |b|) per axis (a, b: the projected offsets to its
+// depth-continuous source neighbours, capped at splat_max_radius_px); a pixel a splat fills gets the point's
+// colour and the coordinate on the pixel's own ray at the point's new depth (so it projects onto the
+// pixel). Invariant: every valid output coordinate projects within 0.5 px (each axis) of its pixel centre.
+// Unreached pixels: a random colour each (from noise_seed), mask 0, coordinates NaN. The result's pose is
+// world_from_newcam; only the options' near_m, splat_max_radius_px, splat_depth_ratio are used.
+Frame augment_3d(const Frame& sample, const Perturb3dParams& params, uint64_t noise_seed,
+                 const AugmentOptions& options = {}, Reproject3dStats* stats = nullptr);
+
+// Applies params.mode's warp (kOriginal: a deep copy). `options` supplies the 3D re-projection details.
+Frame apply_augment(const Frame& sample, const AugmentParams& params, const AugmentOptions& options = {},
+                    Reproject3dStats* stats = nullptr);
+
+// The one-sample call (the Studio's preview, a training worker): check options, Rng(seed), sample, apply.
+struct AugmentResult {
+  Frame frame;
+  AugmentParams params;
+};
+AugmentResult augment_with_params(const Frame& sample, const AugmentOptions& options, uint64_t seed);
+Frame augment(const Frame& sample, const AugmentOptions& options, uint64_t seed);
+
+}  // namespace scr

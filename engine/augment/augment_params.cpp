@@ -1,0 +1,192 @@
+// AugmentOptions (check, JSON), the parameter structs and the sampler.
+#include <algorithm>
+#include <cmath>
+
+#include "augment/augment.h"
+#include "core/options.h"
+
+namespace scr {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Uniform on the unit sphere: z uniform in [-1, 1], azimuth uniform in [0, 2 pi) (2 draws).
+Eigen::Vector3d uniform_unit_vector(Rng& rng) {
+  double z = rng.uniform(-1.0, 1.0);
+  double phi = rng.uniform(0.0, 2.0 * kPi);
+  double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+}  // namespace
+
+std::string to_string(AugmentMode mode) {
+  switch (mode) {
+    case AugmentMode::k2d:
+      return "2d";
+    case AugmentMode::k3d:
+      return "3d";
+    case AugmentMode::kOriginal:
+      break;
+  }
+  return "original";
+}
+
+AugmentMode augment_mode_from_string(const std::string& text) {
+  if (text == "2d") return AugmentMode::k2d;
+  if (text == "3d") return AugmentMode::k3d;
+  if (text == "original") return AugmentMode::kOriginal;
+  fail("augment mode", "'" + text + "' is not one of 2d, 3d, original");
+}
+
+void AugmentOptions::check() const {
+  check_range("translation_x_max", translation_x_max, 0.0, 1.0);
+  check_range("translation_y_max", translation_y_max, 0.0, 1.0);
+  check_range("rotation_max_deg", rotation_max_deg, 0.0, 180.0);
+  check_range("scale_min", scale_min, 0.05, 20.0);
+  check_range("scale_max", scale_max, 0.05, 20.0);
+  check_that(scale_min <= scale_max, "scale_min", "must be <= scale_max");
+  check_range("angle_min_deg", angle_min_deg, 0.0, 180.0);
+  check_range("angle_max_deg", angle_max_deg, 0.0, 180.0);
+  check_that(angle_min_deg <= angle_max_deg, "angle_min_deg", "must be <= angle_max_deg");
+  check_range("translation_min_m", translation_min_m, 0.0, 10.0);
+  check_range("translation_max_m", translation_max_m, 0.0, 10.0);
+  check_that(translation_min_m <= translation_max_m, "translation_min_m", "must be <= translation_max_m");
+  check_range("p_2d", p_2d, 0.0, 1.0);
+  check_range("p_3d", p_3d, 0.0, 1.0);
+  check_range("p_original", p_original, 0.0, 1.0);
+  check_that(std::abs(p_2d + p_3d + p_original - 1.0) <= 1e-6, "p_2d + p_3d + p_original", "must sum to 1");
+  check_range("near_m", near_m, 1e-6, 100.0);
+  check_range("splat_max_radius_px", splat_max_radius_px, 0.0, 32.0);
+  check_range("splat_depth_ratio", splat_depth_ratio, 0.0, 10.0);
+}
+
+namespace {
+
+// The options' JSON keys and fields, in one table so to_json and from_json cannot disagree.
+struct OptionField {
+  const char* key;
+  double AugmentOptions::*field;
+};
+constexpr OptionField kOptionFields[] = {
+    {"translation_x_max", &AugmentOptions::translation_x_max},
+    {"translation_y_max", &AugmentOptions::translation_y_max},
+    {"rotation_max_deg", &AugmentOptions::rotation_max_deg},
+    {"scale_min", &AugmentOptions::scale_min},
+    {"scale_max", &AugmentOptions::scale_max},
+    {"angle_min_deg", &AugmentOptions::angle_min_deg},
+    {"angle_max_deg", &AugmentOptions::angle_max_deg},
+    {"translation_min_m", &AugmentOptions::translation_min_m},
+    {"translation_max_m", &AugmentOptions::translation_max_m},
+    {"p_2d", &AugmentOptions::p_2d},
+    {"p_3d", &AugmentOptions::p_3d},
+    {"p_original", &AugmentOptions::p_original},
+    {"near_m", &AugmentOptions::near_m},
+    {"splat_max_radius_px", &AugmentOptions::splat_max_radius_px},
+    {"splat_depth_ratio", &AugmentOptions::splat_depth_ratio},
+};
+
+Json vector_json(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+Json AugmentOptions::to_json() const {
+  Json j = Json::object();
+  for (const OptionField& f : kOptionFields) j[f.key] = this->*(f.field);
+  return j;
+}
+
+AugmentOptions AugmentOptions::from_json(const Json& json, const std::string& where) {
+  if (!json.is_object()) fail(where, "augmentation options must be a JSON object");
+  AugmentOptions o;
+  for (auto it = json.begin(); it != json.end(); ++it) {
+    bool known = false;
+    for (const OptionField& f : kOptionFields) known = known || it.key() == f.key;
+    if (!known) fail(where, "unknown key '" + it.key() + "'");
+  }
+  for (const OptionField& f : kOptionFields) {
+    auto it = json.find(f.key);
+    if (it == json.end() || it->is_null()) continue;
+    if (!it->is_number()) fail(where, std::string("key '") + f.key + "': must be a number");
+    o.*(f.field) = it->get<double>();
+  }
+  try {
+    o.check();
+  } catch (const Error& e) {
+    fail(where, e.what());
+  }
+  return o;
+}
+
+Eigen::Matrix<double, 2, 3> Affine2dParams::out_from_src(int width, int height) const {
+  const double theta = rotation_deg * kPi / 180.0;
+  Eigen::Matrix2d a;
+  a << std::cos(theta), -std::sin(theta), std::sin(theta), std::cos(theta);
+  a *= scale;
+  const Eigen::Vector2d c(0.5 * (width - 1), 0.5 * (height - 1));
+  const Eigen::Vector2d t(translation_x * width, translation_y * height);
+  Eigen::Matrix<double, 2, 3> m;
+  m.leftCols<2>() = a;
+  m.col(2) = c + t - a * c;  // p' = c + t + A (p - c)
+  return m;
+}
+
+Eigen::Matrix<double, 2, 3> Affine2dParams::src_from_out(int width, int height) const {
+  const double theta = rotation_deg * kPi / 180.0;
+  Eigen::Matrix2d a_inv;  // (s R)^-1 = R^T / s
+  a_inv << std::cos(theta), std::sin(theta), -std::sin(theta), std::cos(theta);
+  a_inv /= scale;
+  const Eigen::Vector2d c(0.5 * (width - 1), 0.5 * (height - 1));
+  const Eigen::Vector2d t(translation_x * width, translation_y * height);
+  Eigen::Matrix<double, 2, 3> m;
+  m.leftCols<2>() = a_inv;
+  m.col(2) = c - a_inv * (c + t);  // p = c + A^-1 (p' - c - t)
+  return m;
+}
+
+Rigid3 Perturb3dParams::delta() const {
+  const Eigen::Vector3d axis = rotation_axis.normalized();
+  const Eigen::Vector3d dir = translation_direction.normalized();
+  return Rigid3(rotation_from_axis_angle(axis * (angle_deg * kPi / 180.0)), dir * translation_m);
+}
+
+Json AugmentParams::to_json() const {
+  Json j;
+  j["mode"] = to_string(mode);
+  j["affine"] = {{"translation_x", affine.translation_x},
+                 {"translation_y", affine.translation_y},
+                 {"rotation_deg", affine.rotation_deg},
+                 {"scale", affine.scale}};
+  j["fill_rgb"] = Json::array({fill_rgb[0], fill_rgb[1], fill_rgb[2]});
+  j["perturb"] = {{"rotation_axis", vector_json(perturb.rotation_axis)},
+                  {"angle_deg", perturb.angle_deg},
+                  {"translation_direction", vector_json(perturb.translation_direction)},
+                  {"translation_m", perturb.translation_m}};
+  j["noise_seed"] = noise_seed;
+  return j;
+}
+
+AugmentParams sample_augment_params(const AugmentOptions& o, Rng& rng) {
+  AugmentParams p;
+  const double r = rng.uniform();
+  p.mode = r < o.p_2d ? AugmentMode::k2d : (r < o.p_2d + o.p_3d ? AugmentMode::k3d : AugmentMode::kOriginal);
+  // A probability of exactly 0 never selects its mode, whatever the rounding of the sums above.
+  if (p.mode == AugmentMode::kOriginal && o.p_original <= 0.0)
+    p.mode = o.p_3d > 0.0 ? AugmentMode::k3d : AugmentMode::k2d;
+
+  p.affine.translation_x = rng.uniform(-o.translation_x_max, o.translation_x_max);
+  p.affine.translation_y = rng.uniform(-o.translation_y_max, o.translation_y_max);
+  p.affine.rotation_deg = rng.uniform(-o.rotation_max_deg, o.rotation_max_deg);
+  p.affine.scale = rng.uniform(o.scale_min, o.scale_max);
+  const uint64_t fill = rng.next_u64();
+  p.fill_rgb = {static_cast<uint8_t>(fill >> 40), static_cast<uint8_t>(fill >> 48), static_cast<uint8_t>(fill >> 56)};
+
+  p.perturb.rotation_axis = uniform_unit_vector(rng);
+  p.perturb.angle_deg = rng.uniform(o.angle_min_deg, o.angle_max_deg);
+  p.perturb.translation_direction = uniform_unit_vector(rng);
+  p.perturb.translation_m = rng.uniform(o.translation_min_m, o.translation_max_m);
+  p.noise_seed = rng.next_u64();
+  return p;
+}
+
+}  // namespace scr
