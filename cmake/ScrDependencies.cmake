@@ -24,6 +24,10 @@ if(SCR_WITH_TORCH)
   # Debian's libtorch-dev (CPU) or a CUDA LibTorch found through CMAKE_PREFIX_PATH
   # (e.g. `python -c 'import torch; print(torch.utils.cmake_prefix_path)'`).
   find_package(Torch REQUIRED)
+  # The libstdc++ ABI flag of this LibTorch must hold for the whole program (std::string crosses modules).
+  if(TORCH_CXX_FLAGS)
+    string(APPEND CMAKE_CXX_FLAGS " ${TORCH_CXX_FLAGS}")
+  endif()
 endif()
 
 if(SCR_BUILD_GUI)

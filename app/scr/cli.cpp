@@ -168,6 +168,32 @@ SceneOptions scene_options_from(const Args& args) {
   return o;
 }
 
+// The solver's options shared by `localize` modes: the paper's K, tau, R, P, Q and the threads.
+void add_solver_options(Args& args) {
+  SolverOptions d;
+  args.option("hypotheses", "K", "pose hypotheses per frame", std::to_string(d.hypotheses))
+      .option("tau", "PX", "inlier threshold, original image pixels", "10")
+      .option("refinement-steps", "R", "refinement steps at most", std::to_string(d.refinement_steps))
+      .option("refinement-inliers", "P", "inliers per refinement step at most",
+              std::to_string(d.refinement_max_inliers))
+      .option("refinement-min-inliers", "Q", "stop refining below this many inliers",
+              std::to_string(d.refinement_min_inliers))
+      .option("threads", "N", "solver threads per frame (0 = all cores); the pose does not depend on it", "1")
+      .option("seed", "N", "seed of the solver (and of the oracle's noise and outliers)", "1");
+}
+
+SolverOptions solver_options_from(const Args& args) {
+  SolverOptions o;
+  o.hypotheses = args.get_int("hypotheses");
+  o.inlier_threshold_px = args.get_double("tau");
+  o.refinement_steps = args.get_int("refinement-steps");
+  o.refinement_max_inliers = args.get_int("refinement-inliers");
+  o.refinement_min_inliers = args.get_int("refinement-min-inliers");
+  o.threads = args.get_int("threads");
+  o.check();
+  return o;
+}
+
 std::vector<CommandEntry>& commands() {
   static std::vector<CommandEntry> list;
   return list;

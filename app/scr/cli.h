@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "data/scene.h"
+#include "solver/solver.h"
 
 namespace scr::cli {
 
@@ -60,6 +61,13 @@ class Args {
 // --no-cache, --skip-bad-frames.
 void add_scene_options(Args& args, bool with_resolution = true);
 SceneOptions scene_options_from(const Args& args);
+
+// The solver's options (the paper's K, tau, R, P, Q, threads, seed), shared by localize and eval.
+void add_solver_options(Args& args);
+SolverOptions solver_options_from(const Args& args);
+
+// `scr localize --model MODEL_DIR IMAGE...` (cmd_net.cpp; only with LibTorch).
+int localize_with_model(const Args& args);
 
 // Command registry: each cmd_*.cpp registers its commands with a static Command object.
 using CommandFn = int (*)(int argc, char** argv);

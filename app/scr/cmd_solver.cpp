@@ -30,32 +30,6 @@ std::vector<double> parse_ratio_list(const std::string& text) {
   return out;
 }
 
-// The solver's options shared by `localize` modes: the paper's K, tau, R, P, Q and the threads.
-void add_solver_options(Args& args) {
-  SolverOptions d;
-  args.option("hypotheses", "K", "pose hypotheses per frame", std::to_string(d.hypotheses))
-      .option("tau", "PX", "inlier threshold, original image pixels", "10")
-      .option("refinement-steps", "R", "refinement steps at most", std::to_string(d.refinement_steps))
-      .option("refinement-inliers", "P", "inliers per refinement step at most",
-              std::to_string(d.refinement_max_inliers))
-      .option("refinement-min-inliers", "Q", "stop refining below this many inliers",
-              std::to_string(d.refinement_min_inliers))
-      .option("threads", "N", "solver threads per frame (0 = all cores); the pose does not depend on it", "1")
-      .option("seed", "N", "seed of the solver (and of the oracle's noise and outliers)", "1");
-}
-
-SolverOptions solver_options_from(const Args& args) {
-  SolverOptions o;
-  o.hypotheses = args.get_int("hypotheses");
-  o.inlier_threshold_px = args.get_double("tau");
-  o.refinement_steps = args.get_int("refinement-steps");
-  o.refinement_max_inliers = args.get_int("refinement-inliers");
-  o.refinement_min_inliers = args.get_int("refinement-min-inliers");
-  o.threads = args.get_int("threads");
-  o.check();
-  return o;
-}
-
 int localize_oracle_mode(const Args& args) {
   if (args.get("scene").empty()) throw UsageError("--oracle needs --scene DIR");
   if (!args.positionals().empty())
@@ -96,8 +70,11 @@ int cmd_localize(int argc, char** argv) {
             "Estimate camera poses with the solver of the paper (Algorithm 1) and score them against the ground "
             "truth. --oracle: the test split's ground-truth scene coordinates, with planted noise and gross "
             "outliers, stand in for the network: a check of the whole second stage.");
-  args.positional("IMAGE", "images to localise (network mode, not available yet)", false, true)
+  args.positional("IMAGE", "images to localise with --model (colour PNG/JPEG)", false, true)
       .flag("oracle", "use ground-truth scene coordinates instead of a network")
+      .option("model", "MODEL_DIR", "network mode: a model folder made by scr train; poses are printed in the pose-file format")
+      .option("device", "NAME", "network mode: cpu | cuda | auto", "auto")
+      .option("intrinsics", "FX,FY,CX,CY", "network mode: the images' colour intrinsics (default: --scene's camera, else 7-Scenes' 525,525,320,240)")
       .option("scene", "DIR", "scene folder (7-Scenes layout); its test split is localised")
       .option("noise-px", "S", "oracle: Gaussian noise (sigma) on the pixels, original image pixels", "0")
       .option("noise-m", "S", "oracle: Gaussian noise (sigma, per axis) on the scene points, metres", "0")
@@ -117,9 +94,14 @@ int cmd_localize(int argc, char** argv) {
       "7-Scenes pseudo-ground-truth evaluation reads it.");
   if (!args.parse(argc, argv)) return 0;
   if (args.has("oracle")) return localize_oracle_mode(args);
-  throw UsageError(
-      "only --oracle is available so far: localising images with a trained network (--model MODEL_DIR IMAGE...) "
-      "comes with the model and training work");
+  if (args.has("model")) {
+#ifdef SCR_HAVE_TORCH
+    return localize_with_model(args);
+#else
+    throw Error("this scr was built without LibTorch (-DSCR_WITH_TORCH=OFF): network mode is not available");
+#endif
+  }
+  throw UsageError("give --oracle --scene DIR, or --model MODEL_DIR IMAGE...");
 }
 
 int cmd_bench_solver(int argc, char** argv) {

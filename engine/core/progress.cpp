@@ -53,7 +53,7 @@ void ProgressBar::finish(const std::string& extra) {
 
 void ProgressBar::draw(int64_t done, const std::string& extra, bool final_line) {
   double t = elapsed_s();
-  double rate = t > 0 ? done / t : 0.0;
+  double rate = rate_override_ > 0 ? rate_override_ : (t > 0 ? done / t : 0.0);
   double eta = rate > 0 ? (total_ - done) / rate : NAN;
   constexpr int kWidth = 24;
   int filled = total_ > 0 ? static_cast<int>(kWidth * std::min<int64_t>(done, total_) / total_) : 0;

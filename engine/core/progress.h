@@ -14,6 +14,8 @@ class ProgressBar {
   // `done` items finished; `extra` is appended (e.g. "loss 0.123").
   void update(int64_t done, const std::string& extra = "");
   void finish(const std::string& extra = "");
+  // Use a rate measured elsewhere (e.g. a resumed run's steps/s) instead of done / elapsed.
+  void set_rate(double items_per_s) { rate_override_ = items_per_s; }
 
   double elapsed_s() const;
 
@@ -26,6 +28,7 @@ class ProgressBar {
   int last_decile_ = -1;
   bool tty_;
   bool finished_ = false;
+  double rate_override_ = 0;
 };
 
 // "1:02:03" / "2:03" for a duration in seconds.

@@ -1,0 +1,280 @@
+// Network commands: scr train, scr eval, scr bench net. Built only with LibTorch (SCR_WITH_TORCH).
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "cli.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "core/progress.h"
+#include "core/rng.h"
+#include "data/image_io.h"
+#include "eval/plots.h"
+#include "eval/report.h"
+#include "net/bench.h"
+#include "net/model.h"
+#include "reloc/relocalizer.h"
+#include "train/training_session.h"
+
+namespace scr::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+void on_sigint(int) { g_interrupted = true; }
+
+int cmd_train(int argc, char** argv) {
+  TrainOptions cpu = TrainOptions::preset_options("cpu");
+  Args args("train", "Train the full-frame Coordinate CNN for one scene (Adam, masked Euclidean loss, 2D + 3D augmentation).");
+  args.option("scene", "DIR", "scene folder (7-Scenes layout)")
+      .option("out", "MODEL_DIR", "model folder: model.json, weights.pt, checkpoint.pt, metrics.jsonl")
+      .option("preset", "NAME", "paper (the paper's schedule: width 1, 640x480, batch 16, 800 epochs) or cpu (minutes on a laptop CPU, see docs/training.md)", "cpu")
+      .option("config", "FILE", "training config JSON applied over the preset (keys as in the saved model.json 'train')")
+      .flag("no-augment", "train without augmentation (the paper's 'noaug' ablation)")
+      .flag("resume", "continue from MODEL_DIR's checkpoint (same step, schedule and optimiser state)")
+      .option("device", "NAME", "cpu | cuda | auto (cuda when available)", "auto")
+      .option("steps", "N", "run length in steps (overrides epochs)")
+      .option("epochs", "N", "run length in epochs")
+      .option("batch", "N", "batch size")
+      .option("lr", "X", "initial learning rate")
+      .option("width", "X", "network width multiplier (1 = the paper's)")
+      .option("input", "WxH", "network input resolution")
+      .option("batch-norm", "0|1", "BatchNorm after each layer (not in the paper)")
+      .option("workers", "N", "data / augmentation threads")
+      .option("threads", "N", "LibTorch intra-op threads (0 = default)")
+      .option("validate-every", "N", "steps between validations")
+      .option("seed", "N", "seed for initialisation, frame order and augmentation");
+  add_scene_options(args, false);
+  args.note("Ctrl-C writes a checkpoint and exits; --resume continues. cpu preset: width " + std::to_string(cpu.width) +
+            ", " + std::to_string(cpu.input_width) + "x" + std::to_string(cpu.input_height) + ", batch " +
+            std::to_string(cpu.batch_size) + ", " + std::to_string(cpu.max_steps) + " steps.");
+  if (!args.parse(argc, argv)) return 0;
+  if (args.get("scene").empty() || args.get("out").empty()) throw UsageError("--scene DIR and --out MODEL_DIR are required");
+  TrainRequest req;
+  req.scene_dir = args.get("scene");
+  req.scene = scene_options_from(args);
+  req.out_dir = args.get("out");
+  req.resume = args.has("resume");
+  TrainOptions o = TrainOptions::preset_options(args.get("preset"));
+  if (!args.get("config").empty()) o.merge_json(load_json_file(args.get("config")), args.get("config"));
+  if (args.has("no-augment")) o.augment = false;
+  o.device = args.get("device");
+  if (args.has("steps")) o.max_steps = args.get_int("steps");
+  if (args.has("epochs")) o.epochs = args.get_double("epochs"), o.max_steps = 0;
+  if (args.has("batch")) o.batch_size = args.get_int("batch");
+  if (args.has("lr")) o.learning_rate = args.get_double("lr");
+  if (args.has("width")) o.width = args.get_double("width");
+  if (args.has("batch-norm")) o.batch_norm = args.get_int("batch-norm") != 0;
+  if (args.has("input")) std::tie(o.input_width, o.input_height) = args.get_size("input");
+  if (args.has("workers")) o.workers = args.get_int("workers");
+  if (args.has("threads")) o.torch_threads = args.get_int("threads");
+  if (args.has("validate-every")) o.validate_every = args.get_int("validate-every");
+  if (args.has("seed")) o.seed = args.get_u64("seed");
+  o.check();
+  req.options = o;
+
+  TrainingSession session(req);
+  std::signal(SIGINT, on_sigint);
+  session.start();
+  std::unique_ptr<ProgressBar> bar;
+  int rc = 0;
+  bool done = false;
+  bool stop_sent = false;
+  while (!done) {
+    if (g_interrupted && !stop_sent) {
+      std::fprintf(stderr, "\ninterrupted: writing a checkpoint (resume with --resume)\n");
+      session.stop();
+      stop_sent = true;
+    }
+    std::optional<TrainEvent> ev = session.poll();
+    if (!ev) {
+      if (!session.running()) {
+        // The job ended; drain what is left.
+        if (!(ev = session.poll())) break;
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        continue;
+      }
+    }
+    char extra[160];
+    switch (ev->kind) {
+      case TrainEvent::Kind::kMessage:
+        std::fprintf(stderr, "%s\n", ev->message.c_str());
+        break;
+      case TrainEvent::Kind::kStep:
+        if (!bar) bar = std::make_unique<ProgressBar>("train", ev->total_steps);
+        std::snprintf(extra, sizeof extra, "loss %.4f m  lr %.2g  epoch %.1f", ev->loss, ev->learning_rate, ev->epoch);
+        bar->set_rate(ev->steps_per_s);
+        bar->update(ev->step, extra);
+        break;
+      case TrainEvent::Kind::kValidation:
+        std::fprintf(stderr, "\nstep %lld: validation on %d test frames: median coordinate error %.1f cm, %.1f %% within 5 cm / 5 deg (median %.1f cm, %.2f deg)\n",
+                     static_cast<long long>(ev->step), ev->validation.frames, 100 * ev->validation.median_coord_error_m,
+                     100 * ev->validation.within_share, 100 * ev->validation.median_translation_m, ev->validation.median_rotation_deg);
+        break;
+      case TrainEvent::Kind::kCheckpoint:
+        log_debug("checkpoint at step ", ev->step, ": ", ev->message);
+        break;
+      case TrainEvent::Kind::kFinished:
+        if (bar) bar->finish();
+        std::printf("trained %lld steps in %s; model in %s\n", static_cast<long long>(ev->step),
+                    format_duration(ev->elapsed_s).c_str(), req.out_dir.c_str());
+        done = true;
+        break;
+      case TrainEvent::Kind::kStopped:
+        std::printf("\nstopped at step %lld of %lld; checkpoint in %s (continue with --resume)\n", static_cast<long long>(ev->step),
+                    static_cast<long long>(ev->total_steps), req.out_dir.c_str());
+        done = true;
+        rc = 130;
+        break;
+      case TrainEvent::Kind::kFailed:
+        std::fprintf(stderr, "\nscr train: error: %s\n", ev->message.c_str());
+        done = true;
+        rc = 1;
+        break;
+    }
+  }
+  session.wait();
+  return rc;
+}
+
+int cmd_eval(int argc, char** argv) {
+  Args args("eval", "Localise a scene's test frames with a model (network + RANSAC/PnP) and print the paper's tables.");
+  args.option("scene", "DIR", "scene folder").option("model", "MODEL_DIR", "model folder made by scr train")
+      .option("out", "DIR", "write frames.csv, summary.txt/.json, poses.txt (7-Scenes pseudo-GT evaluation format)")
+      .option("report", "DIR", "also write the cumulative error histograms (Figure 3) and the coordinate error histogram (Figure 4) as PNG")
+      .option("frames", "N", "evaluate this many test frames, evenly spaced (0 = all)", "0")
+      .option("device", "NAME", "cpu | cuda | auto", "auto");
+  add_solver_options(args);
+  add_scene_options(args, false);
+  if (!args.parse(argc, argv)) return 0;
+  if (args.get("scene").empty() || args.get("model").empty()) throw UsageError("--scene DIR and --model MODEL_DIR are required");
+  Scene scene = Scene::open(args.get("scene"), scene_options_from(args));
+  Model model = Model::load(args.get("model"), args.get("device"));
+  EvaluationOptions eo;
+  eo.solver = solver_options_from(args);
+  eo.max_frames = args.get_int("frames");
+  eo.seed = args.get_u64("seed");
+  ProgressBar bar("eval", eo.max_frames > 0 ? std::min<int64_t>(eo.max_frames, scene.frames(Split::kTest).size())
+                                            : static_cast<int64_t>(scene.frames(Split::kTest).size()));
+  EvaluationRun run = evaluate_model(scene, model, eo, [&](int done, int) { bar.update(done); });
+  bar.finish();
+  std::printf("%s", format_summary_table({run.summary}).c_str());
+  std::printf("\nscene coordinates (Table 4), %lld pixels compared:", static_cast<long long>(run.coordinates.compared));
+  for (size_t k = 0; k < run.coordinates.thresholds_m.size(); ++k)
+    std::printf("  within %.0f cm: %.1f %% (mean %.1f cm)", 100 * run.coordinates.thresholds_m[k], 100 * run.coordinates.share_within(k),
+                100 * run.coordinates.mean_error_within_m(k));
+  std::printf("\nmedian per-frame coordinate error %.1f cm; network %.1f ms per frame (%s)\n", 100 * run.median_coord_error_m,
+              run.frames.empty() ? 0.0 : run.frames[0].network_ms, model.device().c_str());
+  std::vector<FrameEvaluation> poses;
+  for (const auto& f : run.frames) poses.push_back(f.pose);
+  if (!args.get("out").empty()) {
+    fs::path out = args.get("out");
+    write_frames_csv(out / "frames.csv", poses);
+    write_file_atomic(out / "summary.txt", format_summary_table({run.summary}));
+    Json j = summary_to_json(run.summary);
+    j["coordinates"] = coordinate_accuracy_to_json(run.coordinates);
+    j["median_coord_error_m"] = run.median_coord_error_m;
+    save_json_file(out / "summary.json", j);
+    std::vector<PoseEstimate> est;
+    for (const auto& f : run.frames) {
+      if (!f.pose.success) continue;
+      std::string image = f.pose.frame + scene.paths(FrameId::parse(f.pose.frame)).color.string().substr(
+                                             scene.paths(FrameId::parse(f.pose.frame)).color.string().rfind(".color."));
+      est.push_back(PoseEstimate{image, f.pose.world_from_cam_est.inverse()});
+    }
+    write_pose_estimates(out / "poses.txt", est);
+    std::printf("wrote %s/{frames.csv,summary.txt,summary.json,poses.txt}\n", out.c_str());
+  }
+  if (!args.get("report").empty()) {
+    fs::path dir = args.get("report");
+    ErrorHistograms h = error_histograms(poses);
+    write_cumulative_plot(dir / "figure3_translation.png", h.translation_m, "translation error (m)", scene.name());
+    write_cumulative_plot(dir / "figure3_rotation.png", h.rotation_deg, "rotation error (deg)", scene.name());
+    write_histogram_plot(dir / "figure4_coordinate_error.png", run.coordinate_errors_m, 0.5, 50, "scene coordinate error (m)", scene.name());
+    std::printf("wrote %s/{figure3_translation,figure3_rotation,figure4_coordinate_error}.png\n", dir.c_str());
+  }
+  return 0;
+}
+
+int cmd_bench_net(int argc, char** argv) {
+  Args args("bench net", "Network timings: full-frame forward at 640x480 vs the patch network on the solver's 1600 patches (Table 3), and training throughput per preset.");
+  args.option("device", "NAME", "cpu | cuda | auto", "auto")
+      .option("threads", "N", "LibTorch intra-op threads (0 = default)", "0")
+      .option("runs", "N", "timed runs per figure (after one warm-up)", "5")
+      .option("json", "FILE", "write the rows as JSON");
+  if (!args.parse(argc, argv)) return 0;
+  std::string device = resolve_device(args.get("device"));
+  int threads = torch_threads(args.get_int("threads"));
+  int runs = args.get_int("runs");
+  Json rows = Json::array();
+  std::printf("device %s, %d threads, %d runs each\n\n", device.c_str(), threads, runs);
+  std::printf("CoordNet width 1: %lld parameters (%.0f MB float32); patch network: %lld parameters\n",
+              static_cast<long long>(coord_net_parameters(1.0)), coord_net_parameters(1.0) * 4.0 / (1024 * 1024),
+              static_cast<long long>(patch_net_parameters()));
+  TimingStats full = time_full_frame_forward(1.0, 640, 480, device, runs);
+  TimingStats patch = time_patch_forward(1600, 200, device, std::max(1, runs / 2));
+  std::printf("\n%-44s %10s %10s\n", "forward (Table 3)", "median ms", "p90 ms");
+  std::printf("%-44s %10.1f %10.1f\n", "full-frame CoordNet, 640x480, width 1", full.median_ms, full.p90_ms);
+  std::printf("%-44s %10.1f %10.1f\n", "patch network, 1600 patches of 42x42", patch.median_ms, patch.p90_ms);
+  std::printf("%-44s %10.1fx\n", "full-frame speed-up", patch.median_ms / full.median_ms);
+  rows.push_back({{"figure", "forward_full_frame_640x480"}, {"device", device}, {"threads", threads}, {"median_ms", full.median_ms}, {"p90_ms", full.p90_ms}});
+  rows.push_back({{"figure", "forward_patch_1600"}, {"device", device}, {"threads", threads}, {"median_ms", patch.median_ms}, {"p90_ms", patch.p90_ms}});
+  std::printf("\n%-44s %10s %10s\n", "training step (forward+backward+Adam)", "median ms", "images/s");
+  for (const char* name : {"cpu", "paper"}) {
+    TrainOptions o = TrainOptions::preset_options(name);
+    TimingStats t = time_train_step(o.width, o.input_width, o.input_height, o.batch_size, device, std::max(1, runs / (name[0] == 'p' ? 5 : 1)));
+    char label[96];
+    std::snprintf(label, sizeof label, "%s: width %.2g, %dx%d, batch %d", name, o.width, o.input_width, o.input_height, o.batch_size);
+    std::printf("%-44s %10.1f %10.1f\n", label, t.median_ms, o.batch_size * 1000.0 / t.median_ms);
+    rows.push_back({{"figure", std::string("train_step_") + name}, {"device", device}, {"threads", threads}, {"median_ms", t.median_ms},
+                    {"images_per_s", o.batch_size * 1000.0 / t.median_ms}});
+  }
+  if (!args.get("json").empty()) save_json_file(args.get("json"), rows);
+  return 0;
+}
+
+}  // namespace
+
+int localize_with_model(const Args& args) {
+  if (args.positionals().empty()) throw UsageError("--model needs one or more IMAGE arguments");
+  PinholeCamera camera = PinholeCamera::seven_scenes_color();
+  if (!args.get("scene").empty()) camera = Scene::open(args.get("scene"), scene_options_from(args)).full_camera();
+  if (!args.get("intrinsics").empty()) {
+    double fx, fy, cx, cy;
+    if (std::sscanf(args.get("intrinsics").c_str(), "%lf,%lf,%lf,%lf", &fx, &fy, &cx, &cy) != 4 || fx <= 0 || fy <= 0)
+      throw UsageError("--intrinsics: expected FX,FY,CX,CY (pixels)");
+    camera.fx = fx, camera.fy = fy, camera.cx = cx, camera.cy = cy;
+  }
+  Model model = Model::load(args.get("model"), args.get("device"));
+  SolverOptions so = solver_options_from(args);
+  int failures = 0;
+  for (size_t i = 0; i < args.positionals().size(); ++i) {
+    const std::string& path = args.positionals()[i];
+    cv::Mat color = read_color_image(path);
+    PinholeCamera cam = camera;
+    if (color.cols != cam.width || color.rows != cam.height) {
+      // Intrinsics are for cam.width x cam.height; scale them to this image.
+      cam = camera.scaled_to(color.cols, color.rows);
+    }
+    LocalizeResult r = localize_image(model, color, cam, so, GridOptions{}, Rng::derive(args.get_u64("seed"), i));
+    if (!r.solver.success) {
+      std::fprintf(stderr, "%s: no pose (%s)\n", path.c_str(), r.solver.reason.c_str());
+      ++failures;
+      continue;
+    }
+    std::printf("%s\n", format_pose_estimate(PoseEstimate{path, r.solver.cam_from_world}).c_str());
+    std::fprintf(stderr, "%s: %d inliers, network %.0f ms, solver %.1f ms\n", path.c_str(), r.solver.inlier_count,
+                 r.network_ms, r.solver.timings.total_ms);
+  }
+  return failures ? 1 : 0;
+}
+
+namespace {
+
+Command reg_train("train", "train the full-frame Coordinate CNN for a scene (presets paper | cpu)", cmd_train);
+Command reg_eval("eval", "localise a scene's test split with a model and print the paper's tables", cmd_eval);
+Command reg_bench("bench net", "forward time full-frame vs patch network, training throughput per preset", cmd_bench_net);
+
+}  // namespace
+}  // namespace scr::cli

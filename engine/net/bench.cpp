@@ -1,0 +1,89 @@
+#include "net/bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#include "net/coord_net.h"
+#include "net/model.h"
+
+namespace scr {
+namespace {
+
+torch::Device to_device(const std::string& name) {
+  return resolve_device(name) == "cuda" ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
+}
+
+template <typename F>
+TimingStats time_runs(const torch::Device& device, int runs, F&& f) {
+  f();  // warm-up
+  if (device.is_cuda()) torch::cuda::synchronize();
+  std::vector<double> ms;
+  for (int i = 0; i < runs; ++i) {
+    auto t0 = std::chrono::steady_clock::now();
+    f();
+    if (device.is_cuda()) torch::cuda::synchronize();
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  TimingStats s;
+  s.runs = runs;
+  s.median_ms = ms[ms.size() / 2];
+  s.p90_ms = ms[std::min(ms.size() - 1, static_cast<size_t>(0.9 * ms.size()))];
+  return s;
+}
+
+}  // namespace
+
+TimingStats time_full_frame_forward(double width, int width_px, int height_px, const std::string& device, int runs) {
+  torch::Device d = to_device(device);
+  net::CoordNet model(width);
+  model->to(d);
+  model->eval();
+  torch::NoGradGuard no_grad;
+  torch::Tensor x = torch::randn({1, 3, height_px, width_px}).to(d);
+  return time_runs(d, runs, [&] { model->forward(x); });
+}
+
+TimingStats time_patch_forward(int patches, int chunk, const std::string& device, int runs) {
+  torch::Device d = to_device(device);
+  net::PatchNet model;
+  model->to(d);
+  model->eval();
+  torch::NoGradGuard no_grad;
+  torch::Tensor x = torch::randn({chunk, 3, 42, 42}).to(d);
+  return time_runs(d, runs, [&] {
+    for (int done = 0; done < patches; done += chunk) {
+      int n = std::min(chunk, patches - done);
+      model->forward(n == chunk ? x : x.narrow(0, 0, n));
+    }
+  });
+}
+
+TimingStats time_train_step(double width, int width_px, int height_px, int batch, const std::string& device, int runs) {
+  torch::Device d = to_device(device);
+  net::CoordNet model(width);
+  model->to(d);
+  model->train();
+  torch::optim::Adam adam(model->parameters(), torch::optim::AdamOptions(1e-4));
+  torch::Tensor x = torch::randn({batch, 3, height_px, width_px}).to(d);
+  torch::Tensor target = torch::randn({batch, 3, height_px, width_px}).to(d);
+  torch::Tensor mask = torch::ones({batch, 1, height_px, width_px}).to(d);
+  return time_runs(d, runs, [&] {
+    adam.zero_grad();
+    torch::Tensor loss = net::masked_euclidean_loss(model->forward(x), target, mask);
+    loss.backward();
+    adam.step();
+  });
+}
+
+int64_t coord_net_parameters(double width) { return net::parameter_count(*net::CoordNet(width)); }
+int64_t patch_net_parameters() { return net::parameter_count(*net::PatchNet()); }
+
+int torch_threads(int set_threads) {
+  // 0: all hardware threads (LibTorch's own default can be 1 on small machines).
+  torch::set_num_threads(set_threads > 0 ? set_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  return torch::get_num_threads();
+}
+
+}  // namespace scr

@@ -1,0 +1,28 @@
+// Timing of the networks for `scr bench net` (torch-free interface): the full-frame network on one image vs
+// the patch-based network on the solver's N patches (the paper's Table 3), and training throughput.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace scr {
+
+struct TimingStats {
+  double median_ms = 0;
+  double p90_ms = 0;
+  int runs = 0;
+};
+
+// Forward of the full-frame CoordNet (width, width_px x height_px, batch 1) on `device`, after one warm-up.
+TimingStats time_full_frame_forward(double width, int width_px, int height_px, const std::string& device, int runs);
+// Forward of the patch network on `patches` 42x42 patches, processed in chunks of `chunk` (memory).
+TimingStats time_patch_forward(int patches, int chunk, const std::string& device, int runs);
+// One training step (forward, masked loss, backward, Adam) of CoordNet at batch x width_px x height_px.
+TimingStats time_train_step(double width, int width_px, int height_px, int batch, const std::string& device, int runs);
+// Parameters of CoordNet at a width, and of the patch network.
+int64_t coord_net_parameters(double width);
+int64_t patch_net_parameters();
+// Intra-op threads LibTorch uses (set_threads > 0 changes it first).
+int torch_threads(int set_threads = 0);
+
+}  // namespace scr

@@ -1,0 +1,184 @@
+#include "net/model.h"
+
+#include <unistd.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+#include "core/options.h"
+#include "net/model_impl.h"
+
+namespace scr {
+
+Json ModelConfig::to_json() const {
+  return {{"width", width}, {"batch_norm", batch_norm}, {"input_width", input_width}, {"input_height", input_height}, {"centre", {centre.x(), centre.y(), centre.z()}}};
+}
+
+ModelConfig ModelConfig::from_json(const Json& j, const std::string& where) {
+  ModelConfig c;
+  json_get(j, "width", c.width, where);
+  json_get(j, "batch_norm", c.batch_norm, where);
+  json_get(j, "input_width", c.input_width, where);
+  json_get(j, "input_height", c.input_height, where);
+  if (j.contains("centre")) {
+    std::vector<double> v;
+    json_get(j, "centre", v, where);
+    if (v.size() != 3) fail(where, "centre must be 3 numbers");
+    c.centre = Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  try {
+    c.check();
+  } catch (const Error& e) {
+    fail(where, e.what());
+  }
+  return c;
+}
+
+void ModelConfig::check() const {
+  check_range("width", width, 0.05, 4.0);
+  check_range("input_width", input_width, 16, 4096);
+  check_range("input_height", input_height, 16, 4096);
+  check_that(centre.allFinite(), "centre", "must be finite");
+}
+
+bool cuda_available() { return torch::cuda::is_available(); }
+
+std::string resolve_device(const std::string& name) {
+  if (name == "auto") return cuda_available() ? "cuda" : "cpu";
+  if (name == "cpu") return "cpu";
+  if (name == "cuda") {
+    if (!cuda_available()) throw Error("--device cuda: no CUDA device is usable (this LibTorch build or machine has none)");
+    return "cuda";
+  }
+  throw Error("device '" + name + "': expected cpu, cuda or auto");
+}
+
+namespace net {
+
+torch::Tensor colors_to_tensor(const std::vector<cv::Mat>& colors) {
+  const int h = colors[0].rows, w = colors[0].cols;
+  torch::Tensor t = torch::empty({static_cast<int64_t>(colors.size()), h, w, 3}, torch::kUInt8);
+  for (size_t i = 0; i < colors.size(); ++i) {
+    CV_Assert(colors[i].type() == CV_8UC3 && colors[i].rows == h && colors[i].cols == w);
+    cv::Mat c = colors[i].isContinuous() ? colors[i] : colors[i].clone();
+    std::memcpy(t[static_cast<int64_t>(i)].data_ptr(), c.data, static_cast<size_t>(h) * w * 3);
+  }
+  return (t.permute({0, 3, 1, 2}).to(torch::kFloat32) / 255.0f - 0.5f) / 0.25f;
+}
+
+void coords_to_tensor(const std::vector<cv::Mat>& coords, const Eigen::Vector3d& centre, torch::Tensor& target,
+                      torch::Tensor& mask) {
+  const int h = coords[0].rows, w = coords[0].cols;
+  target = torch::empty({static_cast<int64_t>(coords.size()), h, w, 3}, torch::kFloat32);
+  mask = torch::empty({static_cast<int64_t>(coords.size()), h, w, 1}, torch::kFloat32);
+  const float cx = static_cast<float>(centre.x()), cy = static_cast<float>(centre.y()), cz = static_cast<float>(centre.z());
+  for (size_t i = 0; i < coords.size(); ++i) {
+    float* t = target[static_cast<int64_t>(i)].data_ptr<float>();
+    float* m = mask[static_cast<int64_t>(i)].data_ptr<float>();
+    for (int v = 0; v < h; ++v) {
+      const cv::Vec3f* row = coords[i].ptr<cv::Vec3f>(v);
+      for (int u = 0; u < w; ++u, t += 3, ++m) {
+        bool valid = !std::isnan(row[u][0]);
+        *m = valid ? 1.0f : 0.0f;
+        t[0] = valid ? row[u][0] - cx : 0.0f;
+        t[1] = valid ? row[u][1] - cy : 0.0f;
+        t[2] = valid ? row[u][2] - cz : 0.0f;
+      }
+    }
+  }
+  target = target.permute({0, 3, 1, 2}).contiguous();
+  mask = mask.permute({0, 3, 1, 2}).contiguous();
+}
+
+cv::Mat tensor_to_coords(const torch::Tensor& pred, int index, const Eigen::Vector3d& centre) {
+  torch::Tensor p = pred[index].detach().to(torch::kCPU).permute({1, 2, 0}).contiguous();
+  const int h = static_cast<int>(p.size(0)), w = static_cast<int>(p.size(1));
+  cv::Mat out(h, w, CV_32FC3);
+  std::memcpy(out.data, p.data_ptr<float>(), static_cast<size_t>(h) * w * 3 * sizeof(float));
+  out += cv::Scalar(centre.x(), centre.y(), centre.z());
+  return out;
+}
+
+}  // namespace net
+
+Model::Model() = default;
+Model::Model(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+const ModelConfig& Model::config() const { return impl_->config; }
+const std::string& Model::device() const { return impl_->device_name; }
+int64_t Model::parameter_count() const { return net::parameter_count(*impl_->net); }
+
+Model Model::create(const ModelConfig& config, const std::string& device, uint64_t seed) {
+  config.check();
+  at::globalContext().setFlushDenormal(true);  // denormals slow CPU inference and training many times
+  auto impl = std::make_shared<Impl>();
+  impl->config = config;
+  impl->device_name = resolve_device(device);
+  impl->device = impl->device_name == "cuda" ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
+  torch::manual_seed(seed);
+  impl->net = net::CoordNet(config.width, config.batch_norm);
+  impl->net->to(impl->device);
+  return Model(impl);
+}
+
+Model Model::load(const fs::path& dir, const std::string& device) {
+  fs::path json_path = dir / "model.json", weights = dir / "weights.pt";
+  if (!fs::is_directory(dir)) fail(dir.string(), "model folder not found");
+  Json j = load_json_file(json_path);
+  if (!j.contains("model")) fail(json_path.string(), "no 'model' section (not a scr model folder?)");
+  ModelConfig config = ModelConfig::from_json(j["model"], json_path.string());
+  Model m = create(config, device);
+  if (!fs::exists(weights)) fail(weights.string(), "weights file not found");
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(weights.string(), m.impl_->device);
+    m.impl_->net->load(archive);
+  } catch (const c10::Error& e) {
+    std::string what = e.what_without_backtrace();
+    fail(weights.string(), "cannot load weights (corrupt, or not made for width " + std::to_string(config.width) +
+                               " as model.json says): " + what.substr(0, what.find('\n')));
+  }
+  return m;
+}
+
+void Model::save(const fs::path& dir, const Json& extra) const {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) fail(dir.string(), "cannot create model folder (" + ec.message() + ")");
+  fs::path weights = dir / "weights.pt";
+  fs::path tmp = weights;
+  tmp += ".tmp-" + std::to_string(::getpid());
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    torch::serialize::OutputArchive archive;
+    impl_->net->save(archive);
+    try {
+      archive.save_to(tmp.string());
+    } catch (const c10::Error& e) {
+      fail(tmp.string(), std::string("cannot write weights: ") + e.what_without_backtrace());
+    }
+  }
+  fs::rename(tmp, weights, ec);
+  if (ec) fail(weights.string(), "cannot move weights into place (" + ec.message() + ")");
+  Json j = extra;
+  j["model"] = impl_->config.to_json();
+  j["format"] = "scr-model-1";
+  save_json_file(dir / "model.json", j);
+}
+
+cv::Mat Model::predict(const cv::Mat& color) const {
+  const ModelConfig& c = impl_->config;
+  cv::Mat input = color;
+  if (color.cols != c.input_width || color.rows != c.input_height)
+    cv::resize(color, input, cv::Size(c.input_width, c.input_height), 0, 0, cv::INTER_AREA);
+  torch::NoGradGuard no_grad;
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  bool was_training = impl_->net->is_training();
+  impl_->net->eval();
+  torch::Tensor x = net::colors_to_tensor({input}).to(impl_->device);
+  torch::Tensor y = impl_->net->forward(x);
+  if (was_training) impl_->net->train();
+  return net::tensor_to_coords(y, 0, c.centre);
+}
+
+}  // namespace scr

@@ -1,0 +1,30 @@
+// Torch side of scr::Model, for engine/train only: the module, the device, and tensor <-> image helpers.
+#pragma once
+
+#include <mutex>
+
+#include "net/coord_net.h"
+#include "net/model.h"
+
+namespace scr {
+
+struct Model::Impl {
+  ModelConfig config;
+  std::string device_name;
+  torch::Device device{torch::kCPU};
+  net::CoordNet net{nullptr};
+  mutable std::mutex mutex;  // serialises train()/eval() mode switches with inference
+};
+
+namespace net {
+
+// Colour CV_8UC3 RGB images (all of one size) -> B x 3 x H x W float, normalised to about [-2, 2].
+torch::Tensor colors_to_tensor(const std::vector<cv::Mat>& colors);
+// Coordinates CV_32FC3 (NaN invalid) -> B x 3 x H x W (NaN replaced by 0, centre subtracted) and mask B x 1 x H x W.
+void coords_to_tensor(const std::vector<cv::Mat>& coords, const Eigen::Vector3d& centre, torch::Tensor& target,
+                      torch::Tensor& mask);
+// One B x 3 x H x W prediction (relative to the centre) -> CV_32FC3 world coordinates.
+cv::Mat tensor_to_coords(const torch::Tensor& pred, int index, const Eigen::Vector3d& centre);
+
+}  // namespace net
+}  // namespace scr

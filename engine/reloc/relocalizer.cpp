@@ -1,0 +1,102 @@
+#include "reloc/relocalizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "core/options.h"
+#include "core/rng.h"
+
+namespace scr {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void EvaluationOptions::check() const {
+  solver.check();
+  grid.check();
+  thresholds.check();
+  check_range("max_frames", max_frames, 0, 10000000);
+  for (double d : coordinate_thresholds_m) check_range("coordinate_thresholds_m", d, 1e-6, 100.0);
+}
+
+LocalizeResult localize_image(const Model& model, const cv::Mat& color, const PinholeCamera& image_camera,
+                              const SolverOptions& solver, const GridOptions& grid, uint64_t seed) {
+  LocalizeResult r;
+  auto t0 = std::chrono::steady_clock::now();
+  r.coords = model.predict(color);
+  r.network_ms = ms_since(t0);
+  r.coords_camera = image_camera.scaled_to(r.coords.cols, r.coords.rows);
+  std::vector<Correspondence> c = grid_correspondences(r.coords, r.coords_camera, image_camera, grid);
+  r.solver = solve_pose(c, image_camera, solver, seed);
+  return r;
+}
+
+EvaluationRun evaluate_model(const Scene& scene, const Model& model, const EvaluationOptions& options,
+                             const std::function<void(int, int)>& progress, const std::function<bool()>& should_stop) {
+  options.check();
+  const auto& all = scene.frames(Split::kTest);
+  std::vector<FrameId> ids;
+  size_t n = all.size();
+  size_t take = options.max_frames > 0 ? std::min<size_t>(n, options.max_frames) : n;
+  for (size_t k = 0; k < take; ++k) ids.push_back(all[take > 1 ? k * (n - 1) / (take - 1) : 0]);
+
+  // Coordinates are compared at the network's resolution; the scene is opened there with the same options.
+  SceneOptions so = scene.options();
+  so.width = model.config().input_width;
+  so.height = model.config().input_height;
+  Scene at_input = Scene::open(scene.dir(), so);
+
+  EvaluationRun run;
+  std::vector<FrameEvaluation> poses;
+  run.coordinates = CoordinateAccuracy{};
+  bool first = true;
+  Rng sampler(options.seed ^ 0x5eed);
+  std::vector<double> medians;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (should_stop && should_stop()) break;
+    std::optional<Frame> f = at_input.load_or_skip(ids[i]);
+    if (!f) continue;
+    // The solver sees the original image's camera; the colour at input size is what the network sees.
+    PinholeCamera full = scene.full_camera(ids[i]);
+    LocalizeResult r = localize_image(model, f->color, full, options.solver, options.grid, Rng::derive(options.seed, i));
+    EvaluatedFrame e;
+    e.pose = evaluate_frame(ids[i].name(), r.solver.success, r.solver.world_from_cam, f->world_from_cam,
+                            r.solver.inlier_count, r.solver.timings.total_ms + r.network_ms, options.thresholds);
+    e.network_ms = r.network_ms;
+    CoordinateAccuracy acc = coordinate_accuracy(r.coords, f->coords, options.coordinate_thresholds_m);
+    if (first) {
+      run.coordinates = acc;
+      first = false;
+    } else {
+      run.coordinates.add(acc);
+    }
+    std::vector<double> errs;
+    errs.reserve(f->coords.total());
+    for (int v = 0; v < f->coords.rows; ++v)
+      for (int u = 0; u < f->coords.cols; ++u) {
+        const cv::Vec3f& g = f->coords.at<cv::Vec3f>(v, u);
+        const cv::Vec3f& p = r.coords.at<cv::Vec3f>(v, u);
+        if (std::isnan(g[0]) || !std::isfinite(p[0])) continue;
+        double d = cv::norm(g - p);
+        errs.push_back(d);
+        if (sampler.uniform() < 0.05) run.coordinate_errors_m.push_back(d);
+      }
+    e.coord_median_error_m = median(errs);
+    medians.push_back(e.coord_median_error_m);
+    if (options.keep_coords) e.predicted = r.coords;
+    poses.push_back(e.pose);
+    run.frames.push_back(std::move(e));
+    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(ids.size()));
+  }
+  run.summary = summarize_poses(scene.name(), poses, options.thresholds);
+  run.median_coord_error_m = median(medians);
+  return run;
+}
+
+}  // namespace scr

@@ -1,0 +1,64 @@
+// The whole pipeline on one image: network -> scene coordinate image -> the paper's 40 x 40 grid of 2D-3D
+// correspondences -> RANSAC + PnP (engine/solver). And the evaluation of a model on a scene's test split
+// (engine/eval metrics). Plain data in and out; the network is behind scr::Model (no torch here).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "data/scene.h"
+#include "eval/coordinate_metrics.h"
+#include "eval/pose_metrics.h"
+#include "net/model.h"
+#include "solver/solver.h"
+
+namespace scr {
+
+struct LocalizeResult {
+  cv::Mat coords;            // predicted scene coordinates (CV_32FC3) at the model's input resolution
+  PinholeCamera coords_camera;
+  SolverResult solver;       // pose (world_from_cam, cam_from_world), inliers, status, timings
+  double network_ms = 0;     // forward pass (with resizing)
+};
+
+// `color` is the original colour image (CV_8UC3 RGB) and `image_camera` its intrinsics (any resolution;
+// the image is resized to the model's input size). Pixel positions given to the solver are in the original
+// image's units, so tau keeps its meaning.
+LocalizeResult localize_image(const Model& model, const cv::Mat& color, const PinholeCamera& image_camera,
+                              const SolverOptions& solver, const GridOptions& grid, uint64_t seed);
+
+struct EvaluationOptions {
+  SolverOptions solver;              // the paper's K, tau, R, P, Q
+  GridOptions grid;                  // N = 40 x 40
+  PoseThresholds thresholds;         // 5 cm, 5 degrees
+  std::vector<double> coordinate_thresholds_m = {0.05, 0.10};  // Table 4 distances
+  int max_frames = 0;                // 0 = every test frame; else this many, evenly spaced
+  uint64_t seed = 1;                 // solver seed of frame i is derive(seed, i)
+  bool keep_coords = false;          // keep each frame's predicted coordinates in the result (Studio)
+  void check() const;
+};
+
+struct EvaluatedFrame {
+  FrameEvaluation pose;
+  double coord_median_error_m = 0;   // median over pixels with valid ground truth and prediction
+  double network_ms = 0;
+  cv::Mat predicted;                 // only with keep_coords
+};
+
+struct EvaluationRun {
+  std::vector<EvaluatedFrame> frames;
+  PoseSummary summary;
+  CoordinateAccuracy coordinates;    // pooled over frames (Table 4)
+  std::vector<double> coordinate_errors_m;  // a subsample of per-pixel errors, for the Figure 4 histogram
+  double median_coord_error_m = 0;   // median of the per-frame medians
+};
+
+// Localises the scene's test frames (loaded at the model's input resolution for the coordinate metrics;
+// poses use the full-resolution camera). progress(done, total) after each frame; a true return of
+// `should_stop` ends the run early with the frames so far.
+EvaluationRun evaluate_model(const Scene& scene, const Model& model, const EvaluationOptions& options,
+                             const std::function<void(int, int)>& progress = {},
+                             const std::function<bool()>& should_stop = {});
+
+}  // namespace scr

@@ -1,0 +1,140 @@
+#include "train/train_options.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "core/options.h"
+
+namespace scr {
+
+TrainOptions TrainOptions::preset_options(const std::string& name) {
+  TrainOptions o;
+  if (name == "paper") {
+    o.preset = "paper";
+    return o;  // the struct's defaults are the paper's
+  }
+  if (name == "cpu") {
+    // See docs/training.md for the measurements behind these values.
+    o.preset = "cpu";
+    o.width = 0.25;
+    o.input_width = 128;
+    o.input_height = 96;
+    o.learning_rate = 1e-3;
+    o.schedule = "cosine";
+    o.warmup_steps = 100;
+    o.batch_size = 8;
+    o.max_steps = 3000;
+    o.validate_every = 500;
+    o.checkpoint_every = 250;
+    return o;
+  }
+  throw Error("preset '" + name + "': expected 'paper' or 'cpu'");
+}
+
+void TrainOptions::check() const {
+  check_that(preset == "paper" || preset == "cpu" || preset == "custom", "preset", "must be paper, cpu or custom");
+  check_range("width", width, 0.05, 4.0);
+  check_range("input_width", input_width, 16, 4096);
+  check_range("input_height", input_height, 16, 4096);
+  check_range("learning_rate", learning_rate, 1e-8, 1.0);
+  check_range("beta1", beta1, 0.0, 0.9999);
+  check_range("beta2", beta2, 0.0, 0.999999);
+  check_range("eps", eps, 1e-12, 1e-2);
+  check_that(schedule == "step" || schedule == "cosine", "schedule", "must be 'step' or 'cosine'");
+  check_range("lr_decay", lr_decay, 0.0, 1.0);
+  check_range("lr_decay_epochs", lr_decay_epochs, 1e-3, 1e9);
+  check_range("lr_min_factor", lr_min_factor, 0.0, 1.0);
+  check_range("warmup_steps", warmup_steps, 0, 100000000);
+  check_range("batch_size", batch_size, 1, 4096);
+  check_range("epochs", epochs, 1e-3, 1e9);
+  check_range("max_steps", max_steps, 0, 2000000000);
+  augmentation.check();
+  check_range("workers", workers, 1, 256);
+  check_range("prefetch", prefetch, 1, 1024);
+  check_range("torch_threads", torch_threads, 0, 1024);
+  check_range("log_every", log_every, 1, 100000000);
+  check_range("validate_every", validate_every, 0, 100000000);
+  check_range("validation_frames", validation_frames, 1, 100000);
+  check_range("checkpoint_every", checkpoint_every, 1, 100000000);
+  check_that(device == "cpu" || device == "cuda" || device == "auto", "device", "must be cpu, cuda or auto");
+}
+
+Json TrainOptions::to_json() const {
+  return {{"preset", preset},           {"width", width},           {"batch_norm", batch_norm},
+          {"input_width", input_width}, {"input_height", input_height},
+          {"learning_rate", learning_rate}, {"beta1", beta1},
+          {"beta2", beta2},             {"eps", eps},
+          {"schedule", schedule},       {"lr_decay", lr_decay},
+          {"lr_decay_epochs", lr_decay_epochs}, {"lr_min_factor", lr_min_factor},
+          {"warmup_steps", warmup_steps}, {"batch_size", batch_size},
+          {"epochs", epochs},           {"max_steps", max_steps},
+          {"augment", augment},         {"augmentation", augmentation.to_json()},
+          {"workers", workers},         {"prefetch", prefetch},
+          {"torch_threads", torch_threads}, {"log_every", log_every},
+          {"validate_every", validate_every}, {"validation_frames", validation_frames},
+          {"checkpoint_every", checkpoint_every}, {"seed", seed},
+          {"device", device}};
+}
+
+void TrainOptions::merge_json(const Json& j, const std::string& where) {
+  if (!j.is_object()) fail(where, "training config must be a JSON object");
+  const Json known = to_json();
+  for (auto it = j.begin(); it != j.end(); ++it)
+    if (!known.contains(it.key())) fail(where, "unknown key '" + it.key() + "'");
+  json_get(j, "preset", preset, where);
+  json_get(j, "width", width, where);
+  json_get(j, "batch_norm", batch_norm, where);
+  json_get(j, "input_width", input_width, where);
+  json_get(j, "input_height", input_height, where);
+  json_get(j, "learning_rate", learning_rate, where);
+  json_get(j, "beta1", beta1, where);
+  json_get(j, "beta2", beta2, where);
+  json_get(j, "eps", eps, where);
+  json_get(j, "schedule", schedule, where);
+  json_get(j, "lr_decay", lr_decay, where);
+  json_get(j, "lr_decay_epochs", lr_decay_epochs, where);
+  json_get(j, "lr_min_factor", lr_min_factor, where);
+  json_get(j, "warmup_steps", warmup_steps, where);
+  json_get(j, "batch_size", batch_size, where);
+  json_get(j, "epochs", epochs, where);
+  json_get(j, "max_steps", max_steps, where);
+  json_get(j, "augment", augment, where);
+  if (j.contains("augmentation")) augmentation = AugmentOptions::from_json(j["augmentation"], where + ": augmentation");
+  json_get(j, "workers", workers, where);
+  json_get(j, "prefetch", prefetch, where);
+  json_get(j, "torch_threads", torch_threads, where);
+  json_get(j, "log_every", log_every, where);
+  json_get(j, "validate_every", validate_every, where);
+  json_get(j, "validation_frames", validation_frames, where);
+  json_get(j, "checkpoint_every", checkpoint_every, where);
+  json_get(j, "seed", seed, where);
+  json_get(j, "device", device, where);
+  try {
+    check();
+  } catch (const Error& e) {
+    fail(where, e.what());
+  }
+}
+
+int64_t TrainOptions::total_steps(int64_t frames) const {
+  if (max_steps > 0) return max_steps;
+  double steps_per_epoch = std::ceil(static_cast<double>(frames) / batch_size);
+  return std::max<int64_t>(1, static_cast<int64_t>(std::ceil(epochs * steps_per_epoch)));
+}
+
+double TrainOptions::learning_rate_at(int64_t step, int64_t total, int64_t frames) const {
+  double lr = learning_rate;
+  if (schedule == "step") {
+    double epoch = static_cast<double>(step) * batch_size / std::max<int64_t>(1, frames);
+    lr *= std::pow(lr_decay, std::floor(epoch / lr_decay_epochs));
+  } else {
+    double t = total > warmup_steps ? static_cast<double>(step - warmup_steps) / (total - warmup_steps) : 1.0;
+    t = std::clamp(t, 0.0, 1.0);
+    double floor_lr = learning_rate * lr_min_factor;
+    lr = floor_lr + (learning_rate - floor_lr) * 0.5 * (1.0 + std::cos(M_PI * t));
+  }
+  if (warmup_steps > 0 && step < warmup_steps) lr *= static_cast<double>(step + 1) / warmup_steps;
+  return lr;
+}
+
+}  // namespace scr

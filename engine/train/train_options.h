@@ -1,0 +1,61 @@
+// Training options: every knob with its default beside it, JSON load/save (the config used is saved with
+// the model), and the two presets: `paper` (the paper's schedule) and `cpu` (a recipe that trains usefully
+// on a 2-core machine in minutes; docs/training.md says how it was found).
+#pragma once
+
+#include <string>
+
+#include "augment/augment.h"
+#include "core/json_io.h"
+
+namespace scr {
+
+struct TrainOptions {
+  std::string preset = "cpu";       // the preset these values started from ("paper" | "cpu")
+  // Network (engine/net): the paper's Table 1 times `width`, run at input_width x input_height.
+  double width = 1.0;               // channel multiplier; paper 1
+  bool batch_norm = false;          // BatchNorm after each layer; not in the paper (false)
+  int input_width = 640;            // paper 640x480
+  int input_height = 480;
+  // Adam.
+  double learning_rate = 1e-4;      // initial learning rate; paper 1e-4
+  double beta1 = 0.9;
+  double beta2 = 0.999;
+  double eps = 1e-8;
+  // Schedule: "step" multiplies the rate by lr_decay every lr_decay_epochs epochs (paper: 0.5 every 200);
+  // "cosine" decays it from learning_rate to learning_rate * lr_min_factor over the run, after
+  // warmup_steps of linear warm-up.
+  std::string schedule = "step";
+  double lr_decay = 0.5;
+  double lr_decay_epochs = 200;
+  double lr_min_factor = 0.02;
+  int warmup_steps = 0;
+  int batch_size = 16;              // paper 16
+  double epochs = 800;              // run length; an epoch is one pass over the training frames; paper 800
+  int max_steps = 0;                // if > 0, the run length in steps instead of epochs
+  // Data.
+  bool augment = true;              // false: the paper's "noaug" ablation
+  AugmentOptions augmentation;      // ranges and mix (paper defaults)
+  int workers = 2;                  // data-loading / augmentation threads
+  int prefetch = 4;                 // batches prepared ahead of the optimiser
+  int torch_threads = 0;            // LibTorch intra-op threads; 0 = its default
+  // Monitoring and safety.
+  int log_every = 20;               // steps between metrics-log lines
+  int validate_every = 500;         // steps between validations (also one at the end); 0 = only at the end
+  int validation_frames = 20;       // test frames (evenly spaced) used by validation
+  int checkpoint_every = 500;       // steps between checkpoints (also on stop and at the end)
+  uint64_t seed = 1;                // initialisation, frame order and augmentation all follow from it
+  std::string device = "auto";      // cpu | cuda | auto (cuda when available)
+
+  void check() const;               // throws scr::Error naming the field
+  Json to_json() const;
+  // Missing keys keep their current values (so a file can override a preset); unknown keys are errors.
+  void merge_json(const Json& json, const std::string& where);
+  static TrainOptions preset_options(const std::string& name);  // "paper" | "cpu"; throws otherwise
+  // Steps of the whole run for a training set of `frames` frames.
+  int64_t total_steps(int64_t frames) const;
+  // Learning rate at `step` of a run of `total` steps.
+  double learning_rate_at(int64_t step, int64_t total, int64_t frames) const;
+};
+
+}  // namespace scr

@@ -1,0 +1,381 @@
+// The training loop behind TrainingSession (engine/train/training_session.h).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <thread>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "core/rng.h"
+#include "net/model_impl.h"
+#include "reloc/relocalizer.h"
+#include "train/training_session.h"
+
+namespace scr {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Batch {
+  std::vector<cv::Mat> colors, coords;
+};
+
+// Prepares batches in worker threads: batch `s` holds the frames of positions [s B, (s + 1) B) of the
+// epoch-wise shuffled frame order, each augmented with a seed derived from (seed, s, j). Deterministic for a
+// seed whatever the number of workers; batches are handed over in step order.
+class BatchLoader {
+ public:
+  BatchLoader(const std::vector<Frame>& frames, const TrainOptions& o, int64_t first_step)
+      : frames_(frames), o_(o), next_(first_step), consume_(first_step) {
+    for (int i = 0; i < o.workers; ++i) threads_.emplace_back([this] { work(); });
+  }
+  ~BatchLoader() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+  Batch take() {
+    std::unique_lock<std::mutex> lock(m_);
+    cv_.wait(lock, [&] { return ready_.count(consume_) || !error_.empty(); });
+    if (!error_.empty()) throw Error(error_);
+    Batch b = std::move(ready_[consume_]);
+    ready_.erase(consume_++);
+    cv_.notify_all();
+    return b;
+  }
+
+ private:
+  size_t frame_at(int64_t position) const {
+    const int64_t n = static_cast<int64_t>(frames_.size());
+    int64_t epoch = position / n, offset = position % n;
+    std::lock_guard<std::mutex> lock(order_mutex_);
+    auto it = orders_.find(epoch);
+    if (it == orders_.end()) {
+      std::vector<size_t> order(n);
+      std::iota(order.begin(), order.end(), 0);
+      Rng rng(Rng::derive(o_.seed, 0xE0C0 + static_cast<uint64_t>(epoch)));
+      for (int64_t i = n - 1; i > 0; --i) std::swap(order[i], order[rng.below(static_cast<uint64_t>(i + 1))]);
+      if (orders_.size() > 4) orders_.erase(orders_.begin());
+      it = orders_.emplace(epoch, std::move(order)).first;
+    }
+    return it->second[offset];
+  }
+  void work() {
+    for (;;) {
+      int64_t step;
+      {
+        std::unique_lock<std::mutex> lock(m_);
+        cv_.wait(lock, [&] { return quit_ || next_ < consume_ + o_.prefetch; });
+        if (quit_) return;
+        step = next_++;
+      }
+      Batch b;
+      try {
+        for (int j = 0; j < o_.batch_size; ++j) {
+          const Frame& f = frames_[frame_at(step * o_.batch_size + j)];
+          if (o_.augment) {
+            Frame a = augment(f, o_.augmentation, Rng::derive(Rng::derive(o_.seed, static_cast<uint64_t>(step)), j));
+            b.colors.push_back(a.color);
+            b.coords.push_back(a.coords);
+          } else {
+            b.colors.push_back(f.color);
+            b.coords.push_back(f.coords);
+          }
+        }
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(m_);
+        error_ = std::string("data loader: ") + e.what();
+        cv_.notify_all();
+        return;
+      }
+      std::lock_guard<std::mutex> lock(m_);
+      ready_[step] = std::move(b);
+      cv_.notify_all();
+    }
+  }
+  const std::vector<Frame>& frames_;
+  const TrainOptions o_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::map<int64_t, Batch> ready_;
+  int64_t next_, consume_;
+  bool quit_ = false;
+  std::string error_;
+  mutable std::mutex order_mutex_;
+  mutable std::map<int64_t, std::vector<size_t>> orders_;
+  std::vector<std::thread> threads_;
+};
+
+Eigen::Vector3d mean_coordinate(const std::vector<Frame>& frames) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double n = 0;
+  for (const Frame& f : frames)
+    for (int v = 0; v < f.coords.rows; v += 2)
+      for (int u = 0; u < f.coords.cols; u += 2) {
+        const cv::Vec3f& c = f.coords.at<cv::Vec3f>(v, u);
+        if (std::isnan(c[0])) continue;
+        sum += Eigen::Vector3d(c[0], c[1], c[2]);
+        n += 1;
+      }
+  if (n == 0) throw Error("training frames have no valid scene coordinates");
+  return sum / n;
+}
+
+void append_line(const fs::path& path, const Json& j) {
+  std::ofstream out(path, std::ios::app);
+  out << j.dump() << '\n';
+}
+
+}  // namespace
+
+TrainingSession::TrainingSession(TrainRequest request) : request_(std::move(request)) {}
+
+TrainingSession::~TrainingSession() {
+  job_.request_stop();
+  job_.join();
+}
+
+void TrainingSession::start() {
+  request_.options.check();
+  job_.start([this](Job& job) {
+    try {
+      run(job);
+    } catch (const std::exception& e) {
+      TrainEvent ev;
+      ev.kind = TrainEvent::Kind::kFailed;
+      ev.message = e.what();
+      events_.push(ev);
+      throw;
+    }
+  });
+}
+
+void TrainingSession::pause() { job_.pause(); }
+void TrainingSession::resume() { job_.resume(); }
+void TrainingSession::stop() { job_.request_stop(); }
+void TrainingSession::wait() { job_.join(); }
+
+std::shared_ptr<const TrainSnapshot> TrainingSession::snapshot() const {
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  return snapshot_;
+}
+
+void TrainingSession::publish(std::shared_ptr<const TrainSnapshot> s) {
+  std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  snapshot_ = std::move(s);
+}
+
+void TrainingSession::run(Job& job) {
+  const TrainOptions& o = request_.options;
+  const fs::path& out = request_.out_dir;
+  // Denormal floats (tiny gradients, Adam's second moments) make CPU arithmetic many times slower.
+  at::globalContext().setFlushDenormal(true);
+  torch::set_num_threads(o.torch_threads > 0 ? o.torch_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) fail(out.string(), "cannot create model folder (" + ec.message() + ")");
+  auto message = [&](const std::string& text) {
+    TrainEvent ev;
+    ev.kind = TrainEvent::Kind::kMessage;
+    ev.message = text;
+    events_.push(ev);
+  };
+
+  SceneOptions so = request_.scene;
+  so.width = o.input_width;
+  so.height = o.input_height;
+  Scene scene = Scene::open(request_.scene_dir, so);
+
+  // Training frames at the input size, in memory (coordinates come from the cache after the first run).
+  std::vector<Frame> frames;
+  {
+    const auto& ids = scene.frames(Split::kTrain);
+    message("loading " + std::to_string(ids.size()) + " training frames at " + std::to_string(o.input_width) + "x" +
+            std::to_string(o.input_height));
+    for (const FrameId& id : ids) {
+      if (job.should_stop()) return;
+      if (auto f = scene.load_or_skip(id)) frames.push_back(std::move(*f));
+    }
+    if (frames.empty()) fail(request_.scene_dir.string(), "no usable training frames");
+  }
+  const int64_t total = o.total_steps(static_cast<int64_t>(frames.size()));
+
+  // Model: fresh, or from the checkpoint.
+  const fs::path checkpoint = out / "checkpoint.pt", state_file = out / "train_state.json";
+  Model model;
+  int64_t step = 0;
+  std::unique_ptr<torch::optim::Adam> adam;
+  auto make_adam = [&](Model& m) {
+    adam = std::make_unique<torch::optim::Adam>(
+        m.impl()->net->parameters(),
+        torch::optim::AdamOptions(o.learning_rate).betas({o.beta1, o.beta2}).eps(o.eps));
+  };
+  if (request_.resume && fs::exists(state_file)) {
+    Json state = load_json_file(state_file);
+    Json saved = state.value("options", Json::object());
+    for (const char* k : {"width", "batch_norm", "input_width", "input_height", "batch_size"}) {
+      if (saved.contains(k) && saved[k] != o.to_json()[k])
+        fail(state_file.string(), std::string("checkpoint was made with ") + k + " = " + saved[k].dump() +
+                                      ", the options say " + o.to_json()[k].dump() + " (mismatched checkpoint)");
+    }
+    model = Model::load(out, o.device);
+    make_adam(model);
+    try {
+      torch::load(*adam, checkpoint.string());
+    } catch (const c10::Error& e) {
+      fail(checkpoint.string(), std::string("cannot read optimiser state (corrupt?): ") +
+                                    std::string(e.what_without_backtrace()).substr(0, 200));
+    }
+    step = state.value("step", int64_t{0});
+    message("resumed from " + checkpoint.string() + " at step " + std::to_string(step));
+  } else {
+    if (request_.resume) message("no checkpoint in " + out.string() + ": starting a new run");
+    ModelConfig mc;
+    mc.width = o.width;
+    mc.batch_norm = o.batch_norm;
+    mc.input_width = o.input_width;
+    mc.input_height = o.input_height;
+    mc.centre = mean_coordinate(frames);
+    model = Model::create(mc, o.device, o.seed);
+    make_adam(model);
+    std::ofstream(out / "metrics.jsonl", std::ios::trunc);  // a new run starts a new log
+  }
+  Model::Impl& impl = *model.impl();
+  message("device " + model.device() + ", " + std::to_string(model.parameter_count()) + " parameters (" +
+          std::to_string(model.parameter_count() * 4 / (1024 * 1024)) + " MB), " + std::to_string(frames.size()) +
+          " frames, " + std::to_string(total) + " steps");
+
+  Json extra = {{"train", o.to_json()}, {"scene", scene.dir().string()}};
+  auto save_checkpoint = [&]() {
+    model.save(out, extra);
+    fs::path tmp = checkpoint;
+    tmp += ".tmp-" + std::to_string(::getpid());
+    torch::save(*adam, tmp.string());
+    fs::rename(tmp, checkpoint);
+    Json state = {{"step", step}, {"total_steps", total}, {"options", o.to_json()}};
+    save_json_file(state_file, state);
+    TrainEvent ev;
+    ev.kind = TrainEvent::Kind::kCheckpoint;
+    ev.step = step;
+    ev.message = checkpoint.string();
+    events_.push(ev);
+  };
+
+  // Validation on evenly spaced test frames: coordinate error and network + solver accuracy.
+  EvaluationOptions eval_options;
+  eval_options.max_frames = o.validation_frames;
+  auto validate = [&]() {
+    EvaluationRun r = evaluate_model(scene, model, eval_options, {}, [&] { return job.should_stop(); });
+    ValidationMetrics m;
+    m.frames = static_cast<int>(r.frames.size());
+    m.median_coord_error_m = r.median_coord_error_m;
+    m.within_share = r.summary.within_share;
+    m.median_rotation_deg = r.summary.median_rotation_deg;
+    m.median_translation_m = r.summary.median_translation_m;
+    return m;
+  };
+  const FrameId snapshot_frame = scene.frames(Split::kTest)[0];
+  Frame snapshot_source = scene.load(snapshot_frame);
+  auto make_snapshot = [&]() {
+    auto s = std::make_shared<TrainSnapshot>();
+    s->step = step;
+    s->frame = snapshot_frame;
+    s->color = snapshot_source.color;
+    s->ground_truth = snapshot_source.coords;
+    s->camera = snapshot_source.camera;
+    s->world_from_cam = snapshot_source.world_from_cam;
+    s->predicted = model.predict(snapshot_source.color);
+    publish(s);
+  };
+
+  BatchLoader loader(frames, o, step);
+  const int64_t first_step = step;
+  auto t0 = Clock::now();
+  double loss_sum = 0;
+  int loss_n = 0;
+  const fs::path metrics = out / "metrics.jsonl";
+  impl.net->train();
+  while (step < total) {
+    job.wait_while_paused();
+    if (job.should_stop()) break;
+    Batch b = loader.take();
+    double lr = o.learning_rate_at(step, total, static_cast<int64_t>(frames.size()));
+    for (auto& group : adam->param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+    torch::Tensor x = net::colors_to_tensor(b.colors).to(impl.device);
+    torch::Tensor target, mask;
+    net::coords_to_tensor(b.coords, impl.config.centre, target, mask);
+    target = target.to(impl.device);
+    mask = mask.to(impl.device);
+    double loss_value;
+    {
+      std::lock_guard<std::mutex> lock(impl.mutex);
+      adam->zero_grad();
+      torch::Tensor loss = net::masked_euclidean_loss(impl.net->forward(x), target, mask);
+      loss.backward();
+      adam->step();
+      loss_value = loss.item<double>();
+    }
+    if (!std::isfinite(loss_value)) fail(out.string(), "training diverged (loss is " + std::to_string(loss_value) + ") at step " + std::to_string(step));
+    ++step;
+    loss_sum += loss_value;
+    ++loss_n;
+    double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    double rate = (step - first_step) / std::max(1e-9, elapsed);
+    double epoch = static_cast<double>(step) * o.batch_size / frames.size();
+    if (step % o.log_every == 0 || step == total) {
+      TrainEvent ev;
+      ev.kind = TrainEvent::Kind::kStep;
+      ev.step = step;
+      ev.total_steps = total;
+      ev.epoch = epoch;
+      ev.loss = loss_sum / loss_n;
+      ev.learning_rate = lr;
+      ev.steps_per_s = rate;
+      ev.elapsed_s = elapsed;
+      ev.eta_s = (total - step) / std::max(1e-9, rate);
+      append_line(metrics, {{"step", step}, {"epoch", epoch}, {"loss", ev.loss}, {"lr", lr}, {"steps_per_s", rate},
+                            {"elapsed_s", elapsed}});
+      events_.push(ev);
+      loss_sum = 0;
+      loss_n = 0;
+    }
+    if (snapshot_requested_.exchange(false)) make_snapshot();
+    bool last = step == total;
+    if ((o.validate_every > 0 && step % o.validate_every == 0) || last) {
+      ValidationMetrics m = validate();
+      impl.net->train();
+      TrainEvent ev;
+      ev.kind = TrainEvent::Kind::kValidation;
+      ev.step = step;
+      ev.total_steps = total;
+      ev.epoch = epoch;
+      ev.elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
+      ev.validation = m;
+      append_line(metrics, {{"step", step}, {"epoch", epoch}, {"elapsed_s", ev.elapsed_s},
+                            {"val", {{"frames", m.frames}, {"median_coord_error_m", m.median_coord_error_m},
+                                     {"within_share", m.within_share}, {"median_rotation_deg", m.median_rotation_deg},
+                                     {"median_translation_m", m.median_translation_m}}}});
+      events_.push(ev);
+      make_snapshot();
+    }
+    if (step % o.checkpoint_every == 0 || last) save_checkpoint();
+  }
+  bool stopped = step < total;
+  if (stopped) save_checkpoint();
+  TrainEvent done;
+  done.kind = stopped ? TrainEvent::Kind::kStopped : TrainEvent::Kind::kFinished;
+  done.step = step;
+  done.total_steps = total;
+  done.elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  events_.push(done);
+}
+
+}  // namespace scr

@@ -1,0 +1,93 @@
+// Training a relocaliser for one scene: the loop (Adam, masked Euclidean loss, augmentation in worker
+// threads), a JSONL metrics log, atomic checkpoints and --resume, and the TrainingSession object that the CLI
+// and the Studio both drive (start / pause / resume / stop, events, a snapshot of the running network).
+// Torch-free interface; the loop lives in trainer.cpp.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "core/job.h"
+#include "core/queue.h"
+#include "data/scene.h"
+#include "net/model.h"
+#include "train/train_options.h"
+
+namespace scr {
+
+struct TrainRequest {
+  fs::path scene_dir;
+  SceneOptions scene;      // its width/height are replaced by the options' input size
+  TrainOptions options;
+  fs::path out_dir;        // the model folder: model.json, weights.pt, checkpoint.pt, metrics.jsonl
+  bool resume = false;     // continue from out_dir's checkpoint (same step, schedule, optimiser state)
+};
+
+struct ValidationMetrics {
+  int frames = 0;
+  double median_coord_error_m = 0;  // median over frames of the per-frame median coordinate error
+  double within_share = 0;          // frames within 5 cm / 5 degrees (network + solver)
+  double median_rotation_deg = 0;
+  double median_translation_m = 0;
+};
+
+struct TrainEvent {
+  enum class Kind { kStep, kValidation, kCheckpoint, kMessage, kFinished, kStopped, kFailed };
+  Kind kind = Kind::kStep;
+  int64_t step = 0;          // steps done
+  int64_t total_steps = 0;
+  double epoch = 0;
+  double loss = 0;           // mean training loss since the previous kStep event (metres)
+  double learning_rate = 0;
+  double steps_per_s = 0;
+  double elapsed_s = 0;      // training time of this run (resumed runs: since the resume)
+  double eta_s = 0;
+  ValidationMetrics validation;  // kValidation
+  std::string message;           // kMessage, kCheckpoint (path), kFailed (error)
+};
+
+// The latest look at the running network, for the Studio (immutable once published).
+struct TrainSnapshot {
+  int64_t step = 0;
+  FrameId frame;             // a fixed validation frame
+  cv::Mat color;             // its colour at the input size
+  cv::Mat predicted;         // CV_32FC3 network prediction
+  cv::Mat ground_truth;      // CV_32FC3
+  PinholeCamera camera;      // at the input size
+  Rigid3 world_from_cam;
+};
+
+class TrainingSession {
+ public:
+  explicit TrainingSession(TrainRequest request);
+  ~TrainingSession();
+
+  void start();   // throws scr::Error if already running; errors of the run arrive as a kFailed event
+  void pause();
+  void resume();
+  void stop();    // writes a checkpoint, then the run ends with a kStopped event
+  void wait();
+  bool running() const { return job_.running(); }
+  Job::State state() const { return job_.state(); }
+  std::string error() const { return job_.error(); }
+
+  std::optional<TrainEvent> poll() { return events_.try_pop(); }
+  std::shared_ptr<const TrainSnapshot> snapshot() const;
+  // Asks the worker for a fresh snapshot at its next step (the Studio calls this every few seconds).
+  void request_snapshot() { snapshot_requested_ = true; }
+  const TrainRequest& request() const { return request_; }
+
+ private:
+  void run(Job& job);
+  void publish(std::shared_ptr<const TrainSnapshot> s);
+  TrainRequest request_;
+  Job job_;
+  ThreadSafeQueue<TrainEvent> events_;
+  mutable std::mutex snapshot_mutex_;
+  std::shared_ptr<const TrainSnapshot> snapshot_;
+  std::atomic<bool> snapshot_requested_{true};
+};
+
+}  // namespace scr

@@ -1,0 +1,111 @@
+// The networks and the loss (this test touches tensors, so it includes torch like engine/net does).
+#include <gtest/gtest.h>
+
+#include "common/test_support.h"
+#include "core/error.h"
+#include "net/coord_net.h"
+#include "net/model.h"
+#include "net/model_impl.h"
+
+namespace scr {
+
+TEST(net, output_matches_input_size_for_any_size) {
+  torch::manual_seed(1);
+  net::CoordNet model(0.125);
+  model->eval();
+  torch::NoGradGuard no_grad;
+  for (auto [h, w] : std::vector<std::pair<int, int>>{{480, 640}, {120, 160}, {96, 128}, {37, 53}}) {
+    torch::Tensor y = model->forward(torch::randn({2, 3, h, w}));
+    ASSERT_EQ(y.sizes(), torch::IntArrayRef({2, 3, h, w})) << h << "x" << w;
+  }
+}
+
+TEST(net, table1_layers_and_parameter_count) {
+  net::CoordNet model(1.0);
+  // Layer names and shapes of Table 1 (DispNetS layout): kernels 7,7,5,5,3...; 32..512 channels.
+  auto params = model->named_parameters();
+  EXPECT_EQ(params["conv1a.weight"].sizes(), torch::IntArrayRef({32, 3, 7, 7}));
+  EXPECT_EQ(params["conv1b.weight"].sizes(), torch::IntArrayRef({32, 32, 7, 7}));
+  EXPECT_EQ(params["conv2a.weight"].sizes(), torch::IntArrayRef({64, 32, 5, 5}));
+  EXPECT_EQ(params["conv3a.weight"].sizes(), torch::IntArrayRef({128, 64, 3, 3}));
+  EXPECT_EQ(params["conv7b.weight"].sizes(), torch::IntArrayRef({512, 512, 3, 3}));
+  EXPECT_EQ(params["upconv6.weight"].sizes(), torch::IntArrayRef({512, 512, 3, 3}));  // transposed: in, out
+  EXPECT_EQ(params["iconv6.weight"].sizes(), torch::IntArrayRef({512, 1024, 3, 3}));
+  EXPECT_EQ(params["iconv1.weight"].sizes(), torch::IntArrayRef({32, 64, 3, 3}));
+  EXPECT_EQ(params["iconv0.weight"].sizes(), torch::IntArrayRef({16, 16, 3, 3}));
+  EXPECT_EQ(params["coord_pred.weight"].sizes(), torch::IntArrayRef({3, 16, 3, 3}));
+  int64_t n = net::parameter_count(*model);
+  std::printf("CoordNet width 1: %lld parameters, %.1f MB as float32\n", static_cast<long long>(n), n * 4.0 / (1 << 20));
+  EXPECT_GT(n * 4.0 / (1 << 20), 100);  // the paper's model is about 120 MB
+  EXPECT_LT(n * 4.0 / (1 << 20), 140);
+  // Strides: conv{i}a halves, upconv doubles.
+  torch::NoGradGuard no_grad;
+  EXPECT_EQ(net::CoordNet(0.125)->forward(torch::randn({1, 3, 128, 128})).size(2), 128);
+}
+
+TEST(net, loss_ignores_invalid_pixels) {
+  torch::Tensor pred = torch::zeros({1, 3, 4, 4}, torch::requires_grad());
+  torch::Tensor target = torch::zeros({1, 3, 4, 4});
+  torch::Tensor mask = torch::zeros({1, 1, 4, 4});
+  target.index_put_({0, 0, 1, 2}, 3.0);  // valid pixel, 3 m off
+  target.index_put_({0, 1, 1, 2}, 4.0);  // -> distance 5
+  mask.index_put_({0, 0, 1, 2}, 1.0);
+  target.index_put_({0, 0, 3, 3}, 100.0);  // invalid pixel with a huge error
+  torch::Tensor loss = net::masked_euclidean_loss(pred, target, mask);
+  EXPECT_NEAR(loss.item<double>(), 5.0, 1e-5);
+  loss.backward();
+  torch::Tensor g = pred.grad();
+  EXPECT_EQ(g.index({0, 0, 3, 3}).item<float>(), 0.0f);  // no gradient from the invalid pixel
+  EXPECT_NEAR(g.index({0, 0, 1, 2}).item<float>(), -0.6f, 1e-5);
+  EXPECT_NEAR(g.index({0, 1, 1, 2}).item<float>(), -0.8f, 1e-5);
+  EXPECT_EQ(g.abs().sum().item<float>(), g.index({0, torch::indexing::Slice(), 1, 2}).abs().sum().item<float>());
+}
+
+TEST(net, model_save_load_round_trip_and_bad_folders) {
+  test::TempDir dir;
+  ModelConfig c;
+  c.width = 0.125;
+  c.input_width = 64;
+  c.input_height = 48;
+  c.centre = Eigen::Vector3d(1, 2, 3);
+  Model m = Model::create(c, "cpu", 3);
+  m.save(dir.path() / "m");
+  Model back = Model::load(dir.path() / "m", "cpu");
+  EXPECT_EQ(back.config().input_width, 64);
+  EXPECT_DOUBLE_EQ(back.config().centre.y(), 2);
+  cv::Mat color(48, 64, CV_8UC3, cv::Scalar(10, 200, 30));
+  cv::Mat a = m.predict(color), b = back.predict(color);
+  EXPECT_EQ(a.type(), CV_32FC3);
+  EXPECT_LT(cv::norm(a, b, cv::NORM_INF), 1e-6);
+  // A different image size is resized to the input size.
+  EXPECT_EQ(m.predict(cv::Mat(96, 128, CV_8UC3, cv::Scalar(1, 2, 3))).cols, 64);
+  // Corrupt weights, weights of another width, a missing folder: errors that name the file.
+  write_file_atomic(dir.path() / "m" / "weights.pt", std::string("garbage"));
+  try {
+    Model::load(dir.path() / "m", "cpu");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("weights.pt"), std::string::npos) << e.what();
+  }
+  ModelConfig wide = c;
+  wide.width = 0.25;
+  Model::create(wide, "cpu").save(dir.path() / "w");
+  fs::copy_file(dir.path() / "w" / "weights.pt", dir.path() / "m" / "weights.pt", fs::copy_options::overwrite_existing);
+  EXPECT_THROW(Model::load(dir.path() / "m", "cpu"), Error);
+  EXPECT_THROW(Model::load(dir.path() / "nope", "cpu"), Error);
+}
+
+TEST(net, tensor_conversion_keeps_values_and_masks_nan) {
+  cv::Mat coords(2, 3, CV_32FC3, cv::Scalar(1.5f, -2.0f, 3.0f));
+  coords.at<cv::Vec3f>(1, 2) = cv::Vec3f(NAN, NAN, NAN);
+  torch::Tensor target, mask;
+  net::coords_to_tensor({coords}, Eigen::Vector3d(0.5, 0, 1), target, mask);
+  EXPECT_FLOAT_EQ(target.index({0, 0, 0, 1}).item<float>(), 1.0f);
+  EXPECT_FLOAT_EQ(target.index({0, 2, 0, 1}).item<float>(), 2.0f);
+  EXPECT_EQ(mask.index({0, 0, 1, 2}).item<float>(), 0.0f);
+  EXPECT_EQ(target.index({0, 0, 1, 2}).item<float>(), 0.0f);
+  cv::Mat back = net::tensor_to_coords(target, 0, Eigen::Vector3d(0.5, 0, 1));
+  EXPECT_FLOAT_EQ(back.at<cv::Vec3f>(0, 0)[0], 1.5f);
+}
+
+}  // namespace scr

@@ -1,0 +1,238 @@
+// Training: options, a tiny end-to-end run, checkpoint / resume, bad checkpoints. Torch-free (the engine's
+// TrainingSession interface is).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <thread>
+
+#include "common/test_support.h"
+#include "core/error.h"
+#include "reloc/relocalizer.h"
+#include "train/training_session.h"
+
+namespace scr {
+namespace {
+
+// Runs a session to its end; returns the events.
+std::vector<TrainEvent> run_session(TrainingSession& s) {
+  std::vector<TrainEvent> events;
+  s.start();
+  while (s.running() || events.empty() || (events.back().kind != TrainEvent::Kind::kFinished &&
+                                           events.back().kind != TrainEvent::Kind::kStopped &&
+                                           events.back().kind != TrainEvent::Kind::kFailed)) {
+    if (auto e = s.poll()) {
+      events.push_back(*e);
+    } else if (!s.running()) {
+      break;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  s.wait();
+  while (auto e = s.poll()) events.push_back(*e);
+  return events;
+}
+
+TrainOptions tiny_options() {
+  TrainOptions o = TrainOptions::preset_options("cpu");
+  o.input_width = 64;
+  o.input_height = 48;
+  o.batch_size = 4;
+  o.max_steps = 40;
+  o.log_every = 5;
+  o.validate_every = 0;
+  o.validation_frames = 4;
+  o.checkpoint_every = 20;
+  o.workers = 2;
+  o.device = "cpu";
+  return o;
+}
+
+std::vector<std::string> metric_lines(const fs::path& dir) {
+  std::ifstream in(dir / "metrics.jsonl");
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+}  // namespace
+
+TEST(train, presets_and_options_check) {
+  TrainOptions paper = TrainOptions::preset_options("paper");
+  EXPECT_EQ(paper.batch_size, 16);
+  EXPECT_DOUBLE_EQ(paper.learning_rate, 1e-4);
+  EXPECT_DOUBLE_EQ(paper.epochs, 800);
+  EXPECT_DOUBLE_EQ(paper.width, 1.0);
+  EXPECT_DOUBLE_EQ(paper.augmentation.p_3d, 0.5);
+  // The paper's schedule: halved every 200 epochs.
+  EXPECT_DOUBLE_EQ(paper.learning_rate_at(0, 1000, 160), 1e-4);
+  EXPECT_DOUBLE_EQ(paper.learning_rate_at(200 * 10, 1000000, 160), 0.5e-4);  // 160 frames, batch 16: 10 steps/epoch
+  EXPECT_DOUBLE_EQ(paper.learning_rate_at(600 * 10, 1000000, 160), 0.125e-4);
+  EXPECT_EQ(paper.total_steps(160), 8000);
+  EXPECT_THROW(TrainOptions::preset_options("gpu"), Error);
+  TrainOptions bad = paper;
+  bad.batch_size = 0;
+  try {
+    bad.check();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("batch_size"), std::string::npos);
+  }
+  // JSON round trip; unknown keys are errors.
+  TrainOptions cpu = TrainOptions::preset_options("cpu");
+  TrainOptions merged = paper;
+  merged.merge_json(cpu.to_json(), "cfg");
+  EXPECT_EQ(merged.to_json(), cpu.to_json());
+  EXPECT_THROW(merged.merge_json(Json{{"learning_rat", 1}}, "cfg"), Error);
+}
+
+TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
+  test::TempDir dir;
+  fs::path scene = test::small_synthetic_scene("room", 64, 48, 24, 6, 11);
+  TrainRequest req;
+  req.scene_dir = scene;
+  req.options = tiny_options();
+  req.options.max_steps = 150;
+  req.options.augment = false;
+  req.options.batch_norm = true;
+  req.options.width = 0.25;
+  req.out_dir = dir.path() / "model";
+  TrainingSession s(req);
+  auto events = run_session(s);
+  ASSERT_EQ(events.back().kind, TrainEvent::Kind::kFinished) << events.back().message;
+  std::vector<double> losses;
+  for (const auto& e : events)
+    if (e.kind == TrainEvent::Kind::kStep) losses.push_back(e.loss);
+  ASSERT_GE(losses.size(), 4u);
+  double first = losses.front(), last = losses.back();
+  std::printf("tiny run: loss %.3f m -> %.3f m over %zu log lines\n", first, last, losses.size());
+  EXPECT_LT(last, 0.6 * first);
+  // On the training frames the model is far better than predicting the scene centre.
+  Model m = Model::load(req.out_dir, "cpu");
+  SceneOptions so;
+  so.width = 64;
+  so.height = 48;
+  Scene sc = Scene::open(scene, so);
+  double err_model = 0, err_centre = 0;
+  int n = 0;
+  for (const FrameId& id : sc.frames(Split::kTrain)) {
+    Frame f = sc.load(id);
+    cv::Mat p = m.predict(f.color);
+    for (int v = 0; v < f.height(); ++v)
+      for (int u = 0; u < f.width(); ++u) {
+        if (!f.mask.at<uint8_t>(v, u)) continue;
+        cv::Vec3f g = f.coords.at<cv::Vec3f>(v, u);
+        cv::Vec3f c(static_cast<float>(m.config().centre.x()), static_cast<float>(m.config().centre.y()),
+                    static_cast<float>(m.config().centre.z()));
+        err_model += cv::norm(g - p.at<cv::Vec3f>(v, u));
+        err_centre += cv::norm(g - c);
+        ++n;
+      }
+  }
+  std::printf("tiny run: mean training-frame error %.3f m (model) vs %.3f m (centre)\n", err_model / n, err_centre / n);
+  EXPECT_LT(err_model, 0.6 * err_centre);
+  // The metrics log has one line per log step and the config is saved with the model.
+  EXPECT_GE(metric_lines(req.out_dir).size(), losses.size());
+  Json model_json = load_json_file(req.out_dir / "model.json");
+  EXPECT_EQ(model_json["train"]["max_steps"], 150);
+}
+
+TEST(train, checkpoint_resume_continues_at_the_same_step) {
+  test::TempDir dir;
+  fs::path scene = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  TrainRequest req;
+  req.scene_dir = scene;
+  req.options = tiny_options();
+  req.options.max_steps = 20;  // a run of 20 steps: checkpoint at step 20
+  req.out_dir = dir.path() / "model";
+  {
+    TrainingSession s(req);
+    auto events = run_session(s);
+    ASSERT_EQ(events.back().kind, TrainEvent::Kind::kFinished) << events.back().message;
+  }
+  Json state = load_json_file(req.out_dir / "train_state.json");
+  EXPECT_EQ(state["step"], 20);
+  // Resume with a longer run: it starts at step 20 from the saved optimiser state and ends at 40.
+  req.options.max_steps = 40;
+  req.resume = true;
+  TrainingSession s2(req);
+  auto events = run_session(s2);
+  ASSERT_EQ(events.back().kind, TrainEvent::Kind::kFinished) << events.back().message;
+  bool resumed = false;
+  int64_t first_step = -1;
+  for (const auto& e : events) {
+    if (e.kind == TrainEvent::Kind::kMessage && e.message.find("resumed from") != std::string::npos) {
+      resumed = true;
+      EXPECT_NE(e.message.find("step 20"), std::string::npos) << e.message;
+    }
+    if (e.kind == TrainEvent::Kind::kStep && first_step < 0) first_step = e.step;
+  }
+  EXPECT_TRUE(resumed);
+  EXPECT_EQ(first_step, 25);  // log_every 5: the first line after step 20
+  EXPECT_EQ(events.back().step, 40);
+  EXPECT_EQ(load_json_file(req.out_dir / "train_state.json")["step"], 40);
+}
+
+TEST(train, stop_writes_a_checkpoint) {
+  test::TempDir dir;
+  TrainRequest req;
+  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  req.options = tiny_options();
+  req.options.max_steps = 100000;
+  req.out_dir = dir.path() / "model";
+  TrainingSession s(req);
+  s.start();
+  int64_t seen = 0;
+  while (seen < 10) {
+    if (auto e = s.poll()) {
+      if (e->kind == TrainEvent::Kind::kStep) seen = e->step;
+      ASSERT_NE(e->kind, TrainEvent::Kind::kFailed) << e->message;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  s.stop();
+  s.wait();
+  TrainEvent last;
+  while (auto e = s.poll()) last = *e;
+  EXPECT_EQ(last.kind, TrainEvent::Kind::kStopped);
+  int64_t step = load_json_file(req.out_dir / "train_state.json")["step"];
+  EXPECT_GE(step, 10);
+  EXPECT_TRUE(fs::exists(req.out_dir / "weights.pt"));
+}
+
+TEST(train, corrupt_or_mismatched_checkpoint_is_a_clear_error) {
+  test::TempDir dir;
+  TrainRequest req;
+  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  req.options = tiny_options();
+  req.options.max_steps = 5;
+  req.options.checkpoint_every = 5;
+  req.out_dir = dir.path() / "model";
+  {
+    TrainingSession s(req);
+    ASSERT_EQ(run_session(s).back().kind, TrainEvent::Kind::kFinished);
+  }
+  // Another width than the checkpoint's.
+  TrainRequest other = req;
+  other.resume = true;
+  other.options.max_steps = 10;
+  other.options.width = 0.5;
+  {
+    TrainingSession s(other);
+    auto ev = run_session(s);
+    ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFailed);
+    EXPECT_NE(ev.back().message.find("mismatched checkpoint"), std::string::npos) << ev.back().message;
+  }
+  // A corrupt optimiser state.
+  write_file_atomic(req.out_dir / "checkpoint.pt", std::string("not a checkpoint"));
+  TrainRequest again = req;
+  again.resume = true;
+  again.options.max_steps = 10;
+  TrainingSession s(again);
+  auto ev = run_session(s);
+  ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFailed);
+  EXPECT_NE(ev.back().message.find("checkpoint.pt"), std::string::npos) << ev.back().message;
+}
+
+}  // namespace scr
