@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
-# The main job: set up, build, and run scr on the embedded default: the synthetic `room` scene that the
-# project renders itself (once, into $XDG_CACHE_HOME/scr/scenes/room-seed1), or a 7-Scenes scene you name.
-#   scripts/demo.sh                 default synthetic room
-#   scripts/demo.sh /data/7scenes/redkitchen
+# The main job: set up, build, and run the whole pipeline on the embedded default, the synthetic `room` scene
+# the project renders itself (once, into $XDG_CACHE_HOME/scr/scenes/room-seed1), or on a scene you name:
+#   1. render the scene (default only), 2. print `scr scene info`, 3. train the `cpu` preset (once; an
+#   interrupted run is resumed), 4. evaluate on the test split and print the paper's table.
+#   scripts/demo.sh                         default synthetic room
+#   scripts/demo.sh /data/7scenes/redkitchen a real 7-Scenes scene
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SCR_BUILD_DIR:-$root/build}"
 "$root/scripts/build.sh"
 scr="$build/bin/scr"
+cache="${XDG_CACHE_HOME:-$HOME/.cache}/scr"
 scene="${1:-}"
 if [ -z "$scene" ]; then
-  cache="${XDG_CACHE_HOME:-$HOME/.cache}/scr"
   scene="$cache/scenes/room-seed1"
   if [ ! -f "$scene/TestSplit.txt" ]; then
     echo "== rendering the default synthetic scene into $scene"
@@ -20,3 +22,15 @@ if [ -z "$scene" ]; then
 fi
 echo "== scr scene info $scene"
 "$scr" scene info "$scene"
+
+model="$cache/models/$(basename "$scene")-cpu"
+if [ -f "$model/train_state.json" ] && grep -q '"step": *\([0-9]*\)' "$model/train_state.json" &&
+   [ "$(sed -n 's/.*"step": *\([0-9]*\).*/\1/p' "$model/train_state.json")" = \
+     "$(sed -n 's/.*"total_steps": *\([0-9]*\).*/\1/p' "$model/train_state.json")" ]; then
+  echo "== model already trained: $model"
+else
+  echo "== scr train --preset cpu (model in $model)"
+  "$scr" train --scene "$scene" --preset cpu --out "$model" --resume
+fi
+echo "== scr eval"
+"$scr" eval --scene "$scene" --model "$model" --out "$model/eval" --report "$model/eval"

@@ -45,9 +45,13 @@ int cmd_train(int argc, char** argv) {
       .option("validate-every", "N", "steps between validations")
       .option("seed", "N", "seed for initialisation, frame order and augmentation");
   add_scene_options(args, false);
-  args.note("Ctrl-C writes a checkpoint and exits; --resume continues. cpu preset: width " + std::to_string(cpu.width) +
-            ", " + std::to_string(cpu.input_width) + "x" + std::to_string(cpu.input_height) + ", batch " +
-            std::to_string(cpu.batch_size) + ", " + std::to_string(cpu.max_steps) + " steps.");
+  char note[256];
+  std::snprintf(note, sizeof note,
+                "Ctrl-C writes a checkpoint and exits; --resume continues. cpu preset: width %.2g%s, %dx%d, batch %d, "
+                "%d steps, Adam %.2g with cosine decay (docs/training.md).",
+                cpu.width, cpu.batch_norm ? " with BatchNorm" : "", cpu.input_width, cpu.input_height, cpu.batch_size,
+                cpu.max_steps, cpu.learning_rate);
+  args.note(note);
   if (!args.parse(argc, argv)) return 0;
   if (args.get("scene").empty() || args.get("out").empty()) throw UsageError("--scene DIR and --out MODEL_DIR are required");
   TrainRequest req;

@@ -129,6 +129,10 @@ Model Model::load(const fs::path& dir, const std::string& device) {
   ModelConfig config = ModelConfig::from_json(j["model"], json_path.string());
   Model m = create(config, device);
   if (!fs::exists(weights)) fail(weights.string(), "weights file not found");
+  // Module::load replaces tensors whatever their shape, so the shapes are checked against the architecture.
+  std::vector<std::pair<std::string, std::vector<int64_t>>> expected;
+  for (const auto& p : m.impl_->net->named_parameters()) expected.emplace_back(p.key(), p.value().sizes().vec());
+  for (const auto& b : m.impl_->net->named_buffers()) expected.emplace_back(b.key(), b.value().sizes().vec());
   try {
     torch::serialize::InputArchive archive;
     archive.load_from(weights.string(), m.impl_->device);
@@ -137,6 +141,15 @@ Model Model::load(const fs::path& dir, const std::string& device) {
     std::string what = e.what_without_backtrace();
     fail(weights.string(), "cannot load weights (corrupt, or not made for width " + std::to_string(config.width) +
                                " as model.json says): " + what.substr(0, what.find('\n')));
+  }
+  auto params = m.impl_->net->named_parameters();
+  auto buffers = m.impl_->net->named_buffers();
+  for (const auto& [name, shape] : expected) {
+    const torch::Tensor* t = params.find(name);
+    if (!t) t = buffers.find(name);
+    if (!t || t->sizes().vec() != shape)
+      fail(weights.string(), "tensor '" + name + "' does not fit the architecture in model.json (width " +
+                                 std::to_string(config.width) + "): weights of another model?");
   }
   return m;
 }

@@ -14,17 +14,20 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     return o;  // the struct's defaults are the paper's
   }
   if (name == "cpu") {
-    // See docs/training.md for the measurements behind these values.
+    // Measured on a 2-core laptop-class CPU (docs/training.md): the paper's network at half width with
+    // BatchNorm, at 64x48 (the solver still gets 40 x 40 correspondences in original pixel units), many
+    // small images per step rather than few large ones, a short warm-up and a cosine decay from a high rate.
     o.preset = "cpu";
-    o.width = 0.25;
-    o.input_width = 128;
-    o.input_height = 96;
-    o.learning_rate = 1e-3;
+    o.width = 0.5;
+    o.batch_norm = true;
+    o.input_width = 64;
+    o.input_height = 48;
+    o.learning_rate = 2e-3;
     o.schedule = "cosine";
     o.warmup_steps = 100;
-    o.batch_size = 8;
+    o.batch_size = 32;
     o.max_steps = 3000;
-    o.validate_every = 500;
+    o.validate_every = 250;
     o.checkpoint_every = 250;
     return o;
   }
