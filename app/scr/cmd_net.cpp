@@ -168,8 +168,10 @@ int cmd_eval(int argc, char** argv) {
   for (size_t k = 0; k < run.coordinates.thresholds_m.size(); ++k)
     std::printf("  within %.0f cm: %.1f %% (mean %.1f cm)", 100 * run.coordinates.thresholds_m[k], 100 * run.coordinates.share_within(k),
                 100 * run.coordinates.mean_error_within_m(k));
-  std::printf("\nmedian per-frame coordinate error %.1f cm; network %.1f ms per frame (%s)\n", 100 * run.median_coord_error_m,
-              run.frames.empty() ? 0.0 : run.frames[0].network_ms, model.device().c_str());
+  std::vector<double> net_ms;
+  for (const auto& f : run.frames) net_ms.push_back(f.network_ms);
+  std::printf("\nmedian per-frame coordinate error %.1f cm; network %.1f ms per frame, median (%s)\n",
+              100 * run.median_coord_error_m, median(net_ms), model.device().c_str());
   std::vector<FrameEvaluation> poses;
   for (const auto& f : run.frames) poses.push_back(f.pose);
   if (!args.get("out").empty()) {

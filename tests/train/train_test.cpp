@@ -217,7 +217,7 @@ TEST(train, corrupt_or_mismatched_checkpoint_is_a_clear_error) {
   TrainRequest other = req;
   other.resume = true;
   other.options.max_steps = 10;
-  other.options.width = 0.5;
+  other.options.width = req.options.width == 0.5 ? 0.25 : 0.5;
   {
     TrainingSession s(other);
     auto ev = run_session(s);
