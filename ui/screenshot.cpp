@@ -14,8 +14,8 @@ void save_framebuffer_png(const std::string& path, int width, int height) {
   glReadBuffer(GL_BACK);
   glReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, rgb.data);
   cv::Mat flipped;
-  cv::flip(rgb, flipped, 0);  // OpenGL's origin is bottom-left
-  write_png(path, flipped);
+  cv::flip(rgb, flipped, 0);    // OpenGL's origin is bottom-left
+  write_png(path, flipped, 9);  // screenshots go into docs/: small files are worth the time
 }
 
 }  // namespace scr::ui

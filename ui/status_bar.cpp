@@ -16,7 +16,8 @@ void draw_status_bar(const StatusInfo& info) {
               info.device.c_str(), info.frame_ms);
   if (!info.message.empty()) {
     ImGui::SameLine();
-    ImGui::TextColored(ImVec4(1.0f, 0.55f, 0.4f, 1.0f), "   %s", info.message.c_str());
+    ImGui::TextColored(info.message_is_error ? ImVec4(1.0f, 0.55f, 0.4f, 1.0f) : ImVec4(0.65f, 0.65f, 0.7f, 1.0f),
+                       "   %s", info.message.c_str());
   }
   ImGui::End();
 }

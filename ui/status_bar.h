@@ -9,7 +9,8 @@ struct StatusInfo {
   std::string scene = "(no scene)";
   std::string model = "(no model)";
   std::string device = "CPU";
-  std::string message;  // last error or notice, shown in colour
+  std::string message;           // last error or notice
+  bool message_is_error = true;  // errors in red, notices in grey
   double frame_ms = 0;
 };
 

@@ -1,99 +1,161 @@
-// scr-studio: the desktop app over the engine. For now: open a scene, show its summary and first frame,
-// status bar; --screenshot F.png --frames N renders N frames, saves the framebuffer and exits (for tests).
+// scr-studio: the desktop app over the engine (scene browser, coordinate images, 3D view, live training).
+// Also the modes the tests and benchmarks use: --screenshot F.png (render, save the window, exit) and --bench.
+#include <chrono>
 #include <cstdio>
-#include <cstring>
-#include <optional>
+#include <cstdlib>
 #include <string>
 
 #include "app_shell.h"
+#include "bench.h"
 #include "core/error.h"
-#include "data/scene.h"
-#include "scene_panel.h"
-#include "status_bar.h"
+#include "layout.h"
+#include "recent_scenes.h"
+#include "studio_app.h"
 
 namespace {
 
 const char* kUsage =
-    "usage: scr-studio [--scene DIR] [--screenshot F.png] [--frames N] [--size WxH]\n\n"
-    "  --scene DIR        open a scene (7-Scenes layout, or one made by `scr synth`)\n"
-    "  --screenshot F     render --frames frames (default 3), save the window as PNG F, exit 0\n"
-    "  --frames N         frames to render before the screenshot (or before exiting)\n"
-    "  --size WxH         window size (default 1280x800)\n";
+    "usage: scr-studio [--scene DIR] [--model MODEL_DIR] [options]\n\n"
+    "  --scene DIR          open a scene (7-Scenes layout, or one made by `scr synth`)\n"
+    "  --model DIR          load a model folder (model.json + weights.pt, from `scr train` or the Studio)\n"
+    "  --device NAME        device for models: auto (default) | cpu | cuda\n"
+    "  --points N           point budget of the scene's cloud (default 300000)\n"
+    "  --size WxH           window size (default 1280x800)\n"
+    "  --train              start training at once (options: the cpu preset, --train-config, --train-steps)\n"
+    "  --train-config F     training options JSON merged into the cpu preset (as `scr train --config`)\n"
+    "  --train-steps N      run length in steps (max_steps)\n"
+    "  --train-out DIR      the run's model folder (default <cache>/studio/<scene>-model)\n"
+    "  --screenshot F.png   render at least --frames frames (default 3) until everything asked for is shown\n"
+    "                       (with --train: until the run ends), save the window as PNG, exit 0\n"
+    "                       (3: timed out waiting, the picture is still written)\n"
+    "  --frames N           frames before the screenshot\n"
+    "  --panel NAME         what the window shows: all (default) | scene | images | 3d | training\n"
+    "  --timeout S          screenshot: give up waiting after S seconds (default 300)\n"
+    "  --bench              measure GUI frame times (idle, orbit, training, training + orbit) and the time to\n"
+    "                       the first full frame; prints a table and JSON; --points defaults to 1000000\n"
+    "  --bench-frames N     frames per bench phase (default 300)\n"
+    "  --bench-json F       also write the bench's JSON to F\n"
+    "  --max-fps N          frame-rate cap (default 60; screenshot runs 30), 0 = none\n"
+    "  --idle-fps N         frame rate after a second without input (default 10; bench: = --max-fps)\n"
+    "  --ini F              ImGui layout file (default $XDG_CONFIG_HOME/scr/imgui.ini)\n";
+
+[[noreturn]] void usage_error(const std::string& message) {
+  std::fprintf(stderr, "scr-studio: %s\n\n%s", message.c_str(), kUsage);
+  std::exit(2);
+}
+
+int to_int(const std::string& name, const std::string& v, long lo, long hi) {
+  char* end = nullptr;
+  long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end || x < lo || x > hi)
+    usage_error(name + " '" + v + "': expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<int>(x);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  const auto process_start = std::chrono::steady_clock::now();
   scr::ui::ShellOptions shell;
-  std::string scene_dir;
+  scr::studio::StudioOptions app;
+  bool bench = false, points_given = false, fps_given = false, idle_given = false;
+  int bench_frames = 300;
+  std::string bench_json;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "scr-studio: %s needs a value\n\n%s", name, kUsage);
-        std::exit(2);
-      }
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage_error(a + " needs a value");
       return argv[++i];
     };
     if (a == "--help" || a == "-h") {
       std::printf("%s", kUsage);
       return 0;
     } else if (a == "--scene") {
-      scene_dir = value("--scene");
+      app.scene_dir = value();
+    } else if (a == "--model") {
+      app.model_dir = value();
+    } else if (a == "--device") {
+      app.device = value();
+    } else if (a == "--points") {
+      app.point_budget = to_int(a, value(), 0, 50000000);
+      points_given = true;
     } else if (a == "--screenshot") {
-      shell.screenshot = value("--screenshot");
+      shell.screenshot = value();
     } else if (a == "--frames") {
-      shell.frames = std::atoi(value("--frames").c_str());
+      shell.frames = to_int(a, value(), 1, 1000000);
+    } else if (a == "--panel") {
+      app.panel = value();
+      if (!scr::ui::is_panel_name(app.panel))
+        usage_error("--panel '" + app.panel + "': expected all, scene, images, 3d or training");
+    } else if (a == "--timeout") {
+      shell.screenshot_timeout_s = to_int(a, value(), 1, 86400);
+    } else if (a == "--train") {
+      app.train = true;
+    } else if (a == "--train-config") {
+      app.train_config = value();
+    } else if (a == "--train-steps") {
+      app.train_steps = to_int(a, value(), 1, 2000000000);
+    } else if (a == "--train-out") {
+      app.train_out = value();
+    } else if (a == "--bench") {
+      bench = true;
+    } else if (a == "--bench-frames") {
+      bench_frames = to_int(a, value(), 10, 100000);
+    } else if (a == "--bench-json") {
+      bench_json = value();
+    } else if (a == "--max-fps") {
+      shell.max_fps = to_int(a, value(), 0, 1000);
+      fps_given = true;
+    } else if (a == "--idle-fps") {
+      shell.idle_fps = to_int(a, value(), 0, 1000);
+      idle_given = true;
+    } else if (a == "--ini") {
+      shell.ini_file = value();
     } else if (a == "--size") {
-      std::string s = value("--size");
-      if (std::sscanf(s.c_str(), "%dx%d", &shell.width, &shell.height) != 2 || shell.width < 320 || shell.height < 240) {
-        std::fprintf(stderr, "scr-studio: --size '%s': expected WxH, at least 320x240\n", s.c_str());
-        return 2;
-      }
+      std::string s = value();
+      if (std::sscanf(s.c_str(), "%dx%d", &shell.width, &shell.height) != 2 || shell.width < 320 || shell.height < 240)
+        usage_error("--size '" + s + "': expected WxH, at least 320x240");
     } else {
-      std::fprintf(stderr, "scr-studio: unknown argument '%s'\n\n%s", a.c_str(), kUsage);
-      return 2;
+      usage_error("unknown argument '" + a + "'");
     }
   }
-
-  scr::ui::SceneSummary summary;
-  scr::ui::StatusInfo status;
-  std::optional<scr::Scene> scene;
-  cv::Mat first_color;
-  if (!scene_dir.empty()) {
-    try {
-      scene = scr::Scene::open(scene_dir);
-      summary.path = scene->dir().string();
-      summary.registration = scr::to_string(scene->config().registration);
-      const scr::PinholeCamera& c = scene->full_camera();
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "%dx%d  fx %.1f fy %.1f  cx %.1f cy %.1f", c.width, c.height, c.fx, c.fy, c.cx, c.cy);
-      summary.camera = buf;
-      summary.train_frames = static_cast<int>(scene->frames(scr::Split::kTrain).size());
-      summary.test_frames = static_cast<int>(scene->frames(scr::Split::kTest).size());
-      summary.train_sequences = scene->sequences(scr::Split::kTrain);
-      summary.test_sequences = scene->sequences(scr::Split::kTest);
-      const scr::FrameId& id = scene->frames(scr::Split::kTrain).front();
-      summary.current_frame = id.name();
-      first_color = scene->load(id).color;
-      status.scene = scene->name();
-    } catch (const scr::Error& e) {
-      // A bad path or broken frame is a message in the app, never a crash.
-      status.message = e.what();
-      summary = {};
-    }
+  if (bench && !shell.screenshot.empty()) usage_error("--bench and --screenshot do not go together");
+  if (bench && app.scene_dir.empty()) usage_error("--bench needs --scene");
+  if (bench && !points_given) app.point_budget = 1000000;
+  app.screenshot = !shell.screenshot.empty() || bench;
+  // Screenshot runs leave the CPU to the work they wait for (training, loading).
+  if (!shell.screenshot.empty() && !fps_given) shell.max_fps = 30;
+  if (shell.ini_file.empty()) {
+    // The user's window arrangement lives beside the recent-scenes list, not in the working directory.
+    scr::fs::path ini = scr::ui::default_recent_file().parent_path() / "imgui.ini";
+    std::error_code ec;
+    if (!app.screenshot) scr::fs::create_directories(ini.parent_path(), ec);
+    shell.ini_file = ini.string();
+  }
+  if (bench) {
+    // Frame times are measured at the full rate (as while the user moves the mouse).
+    if (!idle_given) shell.idle_fps = 0;
+    shell.vsync = false;
+    shell.remember_layout = false;
+    shell.ignore_mouse = true;
   }
 
   try {
-    scr::ui::AppShell app(shell);
-    scr::ui::GlTexture color;
-    if (!first_color.empty()) color.upload(first_color);
-    return app.run([&](const scr::ui::FrameTiming& t) {
-      status.frame_ms = t.frame_ms;
-      scr::ui::draw_scene_panel(summary, color);
-      scr::ui::draw_status_bar(status);
-    });
-  } catch (const scr::Error& e) {
-    std::fprintf(stderr, "%s\n", e.what());
+    scr::ui::AppShell window(shell);
+    scr::studio::StudioApp studio(app);
+    std::unique_ptr<scr::studio::BenchDriver> driver;
+    if (bench)
+      driver = std::make_unique<scr::studio::BenchDriver>(studio, window, bench_frames, process_start, bench_json);
+    int rc = window.run(
+        [&](const scr::ui::FrameTiming& t) {
+          if (driver) driver->before_frame(t);
+          studio.frame(t);
+        },
+        [&] { return studio.ready(); }, [&] { return studio.animating(); });
+    if (rc == 3) std::fprintf(stderr, "scr-studio: still waiting for:%s\n", studio.waiting_for().c_str());
+    return rc;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "scr-studio: %s\n", e.what());
     return 1;
   }
 }

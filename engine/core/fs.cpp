@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -36,7 +37,9 @@ void write_file_atomic(const fs::path& path, const void* data, size_t size) {
     if (ec) fail(path.parent_path().string(), "cannot create directory (" + ec.message() + ")");
   }
   fs::path tmp = path;
-  tmp += ".tmp-" + std::to_string(::getpid());
+  // Unique per process and per call: two threads may write the same file at once (the last rename wins).
+  static std::atomic<unsigned> counter{0};
+  tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) fail(tmp.string(), std::string("cannot open for writing (") + std::strerror(errno) + ")");

@@ -15,7 +15,8 @@ namespace fs = std::filesystem;
 std::vector<uint8_t> read_file_bytes(const fs::path& path);
 std::string read_file_text(const fs::path& path);
 
-// Writes to "<path>.tmp-<pid>" then renames over `path`; creates parent directories.
+// Writes to "<path>.tmp-<pid>-<n>" (unique per call, so threads may race) then renames over `path`; creates
+// parent directories.
 void write_file_atomic(const fs::path& path, const void* data, size_t size);
 void write_file_atomic(const fs::path& path, const std::string& text);
 

@@ -1,3 +1,7 @@
-# GUI tests: run the real scr-studio under Xvfb (Mesa llvmpipe) in screenshot mode and check the pictures.
-scr_add_test(test_studio SOURCES studio_test.cpp DEPS scr::data scr_test_common scr_opencv)
+# GUI tests: run the real scr-studio under Xvfb (Mesa llvmpipe) in screenshot mode and check the pictures; and
+# the Studio's plain-data parts (ui/ without OpenGL) directly. Needs LibTorch like scr-studio itself.
+if(NOT SCR_WITH_TORCH)
+  return()
+endif()
+scr_add_test(test_studio SOURCES studio_test.cpp DEPS scr::ui_vis scr::net scr::data scr_test_common scr_opencv)
 add_dependencies(test_studio scr-studio)

@@ -1,68 +1,355 @@
-// scr-studio under Xvfb: screenshots are not blank and show the engine's own images.
+// scr-studio under Xvfb (Mesa llvmpipe): screenshots are not blank and show the engine's own images (template
+// matching against the same engine / ui functions), the 3D view shows points and frustums, training curves
+// appear, a bad path or a broken frame is a message; plus the GUI's plain-data parts without a window.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <atomic>
+#include <chrono>
 #include <cstdlib>
+#include <fstream>
+#include <thread>
+
 #include <opencv2/imgproc.hpp>
 
 #include "common/test_support.h"
+#include "core/json_io.h"
 #include "data/image_io.h"
 #include "data/scene.h"
+#include "image_vis.h"
+#include "latest_worker.h"
+#include "line_set.h"
+#include "net/model.h"
+#include "orbit_camera.h"
+#include "recent_scenes.h"
+#include "scene_geometry.h"
 
 namespace scr {
 namespace {
 
 bool have_xvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
 
-// Runs scr-studio under xvfb-run with `args`; returns the exit status.
-int run_studio(const std::string& args, const fs::path& log) {
+// Runs scr-studio under xvfb-run with `args` (config and cache in `home`); returns the exit status.
+int run_studio(const std::string& args, const fs::path& home, const fs::path& log) {
   fs::path studio = test::build_dir() / "bin" / "scr-studio";
-  std::string cmd = "xvfb-run -a -s '-screen 0 1920x1080x24' " + studio.string() + " " + args + " > " + log.string() + " 2>&1";
+  std::string cmd = "XDG_CONFIG_HOME=" + (home / "config").string() + " SCR_CACHE_DIR=" + (home / "cache").string() +
+                    " xvfb-run -a -s '-screen 0 1920x1080x24' " + studio.string() + " " + args + " > " + log.string() +
+                    " 2>&1";
   int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
 // Best normalised squared difference of `needle` anywhere in `hay` (0 = exact match).
-double best_match(const cv::Mat& hay, const cv::Mat& needle) {
+double best_match(const cv::Mat& hay, const cv::Mat& needle, cv::Point* where = nullptr) {
   cv::Mat result;
   cv::matchTemplate(hay, needle, result, cv::TM_SQDIFF_NORMED);
   double min_v = 0;
-  cv::minMaxLoc(result, &min_v);
+  cv::minMaxLoc(result, &min_v, nullptr, where);
   return min_v;
 }
 
+// Pixels of `img` (in `roi`) whose colour is within `tol` of `rgb` in every channel.
+int count_color(const cv::Mat& img, const cv::Vec3b& rgb, int tol = 0, cv::Rect roi = {}) {
+  cv::Mat view = roi.area() > 0 ? img(roi) : img;
+  int n = 0;
+  for (int v = 0; v < view.rows; ++v)
+    for (int u = 0; u < view.cols; ++u) {
+      const cv::Vec3b& c = view.at<cv::Vec3b>(v, u);
+      if (std::abs(c[0] - rgb[0]) <= tol && std::abs(c[1] - rgb[1]) <= tol && std::abs(c[2] - rgb[2]) <= tol) ++n;
+    }
+  return n;
+}
+
+bool not_blank(const cv::Mat& img) {
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(img, mean, stddev);
+  return stddev[0] + stddev[1] + stddev[2] > 10.0;
+}
+
+const cv::Vec3b kStatusRed(255, 140, 102);  // ui/status_bar.cpp's message colour (1.0, 0.55, 0.4)
+
+fs::path scene() { return test::small_synthetic_scene("room", 160, 120, 4, 2); }
+
 }  // namespace
 
-TEST(studio, screenshot_shows_the_scene_frame) {
+TEST(studio, images_panel_shows_the_engines_images) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed";
   test::TempDir tmp;
-  fs::path scene_dir = test::small_synthetic_scene("room", 160, 120, 4, 2);
-  fs::path shot = tmp.path() / "shot.png";
-  ASSERT_EQ(run_studio("--scene " + scene_dir.string() + " --screenshot " + shot.string() + " --frames 3 --size 1280x800",
-                       tmp.path() / "log.txt"),
+  fs::path dir = scene(), shot = tmp.path() / "images.png";
+  ASSERT_EQ(run_studio("--scene " + dir.string() + " --screenshot " + shot.string() + " --panel images --size 1280x800",
+                       tmp.path(), tmp.path() / "log.txt"),
             0)
       << read_file_text(tmp.path() / "log.txt");
   cv::Mat img = read_color_image(shot);
-  EXPECT_EQ(img.cols, 1280);
-  EXPECT_EQ(img.rows, 800);
-  cv::Scalar mean, stddev;
-  cv::meanStdDev(img, mean, stddev);
-  EXPECT_GT(stddev[0] + stddev[1] + stddev[2], 10.0);  // not blank
-  // The first training frame, as the engine loads it, appears in the window pixel for pixel.
-  Scene scene = Scene::open(scene_dir);
-  Frame f = scene.load(scene.frames(Split::kTrain)[0]);
-  EXPECT_LT(best_match(img, f.color), 0.01);
-  // And another frame does not (the check can fail).
-  Frame other = scene.load(scene.frames(Split::kTest)[1]);
+  ASSERT_EQ(img.cols, 1280);
+  ASSERT_EQ(img.rows, 800);
+  EXPECT_TRUE(not_blank(img));
+  Scene s = Scene::open(dir);
+  Frame f = s.load(s.frames(Split::kTrain)[0]);
+  // Colour, pixel for pixel.
+  cv::Point at_color, at_gt, at_depth;
+  EXPECT_LT(best_match(img, f.color, &at_color), 0.01);
+  // Ground-truth coordinates as the Studio draws them: XYZ -> RGB over the scene's box (the point cloud's).
+  ui::SceneGeometry g = ui::build_scene_geometry(dir, SceneOptions{}, ui::GeometryOptions{});
+  ASSERT_TRUE(g.error.empty()) << g.error;
+  cv::Mat gt = ui::coords_to_rgb(f.coords, g.bounds);
+  EXPECT_LT(best_match(img, gt, &at_gt), 0.01);
+  // Depth, colour-mapped over the frame's range.
+  cv::Mat depth = ui::depth_from_coords(f.coords, f.world_from_cam);
+  float lo, hi;
+  ui::finite_range(depth, lo, hi);
+  EXPECT_LT(best_match(img, ui::colorize(depth, lo, hi), &at_depth), 0.01);
+  // Side by side, left to right, on one row.
+  EXPECT_LT(at_color.x, at_depth.x);
+  EXPECT_LT(at_depth.x, at_gt.x);
+  EXPECT_EQ(at_color.y, at_gt.y);
+  // The checks can fail: another frame's pictures are not there, nor a box other than the scene's.
+  Frame other = s.load(s.frames(Split::kTest)[1]);
   EXPECT_GT(best_match(img, other.color), 0.01);
+  ui::Bounds3 wrong = g.bounds;
+  wrong.max += Eigen::Vector3f::Constant(0.5f);
+  EXPECT_GT(best_match(img, ui::coords_to_rgb(f.coords, wrong)), 0.01);
+  // The scene went into the recent list.
+  std::vector<std::string> recent = ui::load_recent_scenes(tmp.path() / "config" / "scr" / "recent.json");
+  ASSERT_FALSE(recent.empty());
+  EXPECT_EQ(fs::path(recent[0]), dir);
 }
 
-TEST(studio, bad_scene_path_is_a_message_not_a_crash) {
+TEST(studio, view3d_shows_points_frustums_and_trajectories) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed";
+  test::TempDir tmp;
+  fs::path dir = scene(), shot = tmp.path() / "3d.png";
+  ASSERT_EQ(run_studio("--scene " + dir.string() + " --screenshot " + shot.string() + " --panel 3d --size 1280x800",
+                       tmp.path(), tmp.path() / "log.txt"),
+            0)
+      << read_file_text(tmp.path() / "log.txt");
+  cv::Mat img = read_color_image(shot);
+  // The 3D image fills the panel below its two rows of controls; its background is RenderSettings::background.
+  cv::Rect view(20, 100, img.cols - 40, img.rows - 160);
+  const cv::Vec3b background(15, 18, 23);
+  const int total = view.area(), bg = count_color(img, background, 1, view);
+  EXPECT_GT(bg, total / 10) << "the 3D view's background is missing";
+  EXPECT_GT(total - bg, 20000) << "too few non-background pixels: no point cloud?";
+  // Lines in their own colours: the current frame's ground-truth frustum, the two splits' trajectories.
+  EXPECT_GT(count_color(img, {60, 235, 90}, 0, view), 30) << "no ground-truth frustum";
+  EXPECT_GT(count_color(img, {80, 140, 255}, 0, view), 10) << "no training trajectory";
+  EXPECT_GT(count_color(img, {255, 170, 60}, 0, view), 5) << "no test trajectory";
+  // The current frame's points, tinted (0.2, 0.9, 0.3).
+  EXPECT_GT(count_color(img, {51, 230, 77}, 1, view), 200) << "no ground-truth frame points";
+  // No estimated pose without a model: no red frustum.
+  EXPECT_EQ(count_color(img, {255, 60, 60}, 0, view), 0);
+}
+
+TEST(studio, training_curves_appear_and_the_model_predicts) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed";
+  test::TempDir tmp;
+  fs::path dir = scene(), shot = tmp.path() / "training.png", out = tmp.path() / "model";
+  {
+    std::ofstream cfg(tmp.path() / "train.json");
+    cfg << R"({"width": 0.25, "input_width": 64, "input_height": 48, "batch_size": 2, "max_steps": 12,
+               "warmup_steps": 2, "log_every": 1, "validate_every": 6, "validation_frames": 1,
+               "checkpoint_every": 12, "workers": 1, "device": "cpu", "seed": 3})";
+  }
+  ASSERT_EQ(run_studio("--scene " + dir.string() + " --train --train-config " + (tmp.path() / "train.json").string() +
+                           " --train-out " + out.string() + " --screenshot " + shot.string() +
+                           " --panel training --frames 5 --size 1280x800 --timeout 240",
+                       tmp.path(), tmp.path() / "log.txt"),
+            0)
+      << read_file_text(tmp.path() / "log.txt");
+  cv::Mat img = read_color_image(shot);
+  EXPECT_TRUE(not_blank(img));
+  // The curves in their colours (ui/training_panel.cpp): loss, learning rate, validation error.
+  EXPECT_GT(count_color(img, {90, 180, 255}, 0), 100) << "no loss curve";
+  EXPECT_GT(count_color(img, {250, 190, 60}, 0), 100) << "no learning-rate curve";
+  EXPECT_GT(count_color(img, {255, 110, 90}, 0), 20) << "no validation-error curve";
+  // The run wrote a model folder that the Studio (and scr) can load.
+  ASSERT_TRUE(fs::exists(out / "model.json"));
+  ASSERT_TRUE(fs::exists(out / "weights.pt"));
+
+  // Browsing with that model: the predicted coordinate image is the model's own prediction of the frame.
+  fs::path shot2 = tmp.path() / "predicted.png";
+  ASSERT_EQ(run_studio("--scene " + dir.string() + " --model " + out.string() + " --device cpu --screenshot " +
+                           shot2.string() + " --panel images --size 1280x800",
+                       tmp.path(), tmp.path() / "log2.txt"),
+            0)
+      << read_file_text(tmp.path() / "log2.txt");
+  cv::Mat img2 = read_color_image(shot2);
+  Scene s = Scene::open(dir);
+  Frame f = s.load(s.frames(Split::kTrain)[0]);
+  Model model = Model::load(out, "cpu");
+  ui::SceneGeometry g = ui::build_scene_geometry(dir, SceneOptions{}, ui::GeometryOptions{});
+  cv::Mat predicted = ui::coords_to_rgb(model.predict(f.color), g.bounds);
+  // The tile shows the 64x48 prediction magnified to the 160x120 tile (nearest texel): compare the same.
+  cv::Mat magnified;
+  cv::resize(predicted, magnified, f.color.size(), 0, 0, cv::INTER_NEAREST);
+  cv::Point at;
+  const double match = best_match(img2, magnified, &at);
+  EXPECT_LT(match, 0.03);
+  // An error heat map is drawn beside it, with its colour bar (32 steps from heat_color(0.5 / 32)).
+  EXPECT_GT(count_color(img2, ui::heat_color(0.5f / 32), 1), 30);
+  // Discrimination: the ground-truth image is not what the predicted tile holds.
+  cv::Mat tile = img2(cv::Rect(at.x, at.y, magnified.cols, magnified.rows));
+  EXPECT_GT(best_match(tile, ui::coords_to_rgb(f.coords, g.bounds)), match);
+}
+
+TEST(studio, bad_path_and_broken_frame_are_messages_not_crashes) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed";
   test::TempDir tmp;
   fs::path shot = tmp.path() / "shot.png";
-  EXPECT_EQ(run_studio("--scene /no/such/scene --screenshot " + shot.string() + " --frames 2", tmp.path() / "log.txt"), 0);
-  EXPECT_TRUE(fs::exists(shot));
-  EXPECT_EQ(run_studio("--frobnicate", tmp.path() / "log2.txt"), 2);
+  EXPECT_EQ(run_studio("--scene /no/such/scene --screenshot " + shot.string() + " --frames 2", tmp.path(),
+                       tmp.path() / "log.txt"),
+            0)
+      << read_file_text(tmp.path() / "log.txt");
+  ASSERT_TRUE(fs::exists(shot));
+  cv::Mat img = read_color_image(shot);
+  EXPECT_GT(count_color(img, kStatusRed, 0, cv::Rect(0, img.rows - 30, img.cols, 30)), 20)
+      << "no message in the status bar";
+  EXPECT_EQ(run_studio("--frobnicate", tmp.path(), tmp.path() / "log2.txt"), 2);
+
+  // A scene whose first training frame's colour file is corrupt: the app shows the message and keeps going.
+  fs::path broken = tmp.path() / "broken";
+  fs::copy(scene(), broken, fs::copy_options::recursive);
+  Scene s = Scene::open(broken);
+  {
+    std::ofstream bad(s.paths(s.frames(Split::kTrain)[0]).color, std::ios::binary | std::ios::trunc);
+    bad << "not a png";
+  }
+  fs::path shot2 = tmp.path() / "broken.png";
+  EXPECT_EQ(run_studio("--scene " + broken.string() + " --screenshot " + shot2.string() + " --size 1280x800",
+                       tmp.path(), tmp.path() / "log3.txt"),
+            0)
+      << read_file_text(tmp.path() / "log3.txt");
+  cv::Mat img2 = read_color_image(shot2);
+  EXPECT_TRUE(not_blank(img2));
+  EXPECT_GT(count_color(img2, kStatusRed, 0, cv::Rect(0, img2.rows - 30, img2.cols, 30)), 20);
+  // The rest of the scene is still there: the 3D view has its cloud from the other training frames.
+  EXPECT_GT(img2.total() - count_color(img2, {15, 18, 23}, 1), 1000u);
+}
+
+// The plain-data parts, without a window.
+
+TEST(studio, coordinate_image_maps_the_box_to_rgb) {
+  cv::Mat coords(1, 3, CV_32FC3);
+  coords.at<cv::Vec3f>(0, 0) = {0, 0, 0};
+  coords.at<cv::Vec3f>(0, 1) = {2, 1, 4};
+  coords.at<cv::Vec3f>(0, 2) = {NAN, NAN, NAN};
+  ui::Bounds3 b;
+  b.min = {0, 0, 0};
+  b.max = {2, 2, 4};
+  cv::Mat rgb = ui::coords_to_rgb(coords, b);
+  EXPECT_EQ(rgb.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(rgb.at<cv::Vec3b>(0, 1), cv::Vec3b(255, 128, 255));
+  EXPECT_EQ(rgb.at<cv::Vec3b>(0, 2), ui::kInvalidColor);
+  cv::Mat err = ui::coordinate_error_m(coords, cv::Mat(1, 3, CV_32FC3, cv::Scalar(0, 0, 0)));
+  EXPECT_FLOAT_EQ(err.at<float>(0, 0), 0.0f);
+  EXPECT_NEAR(err.at<float>(0, 1), std::sqrt(21.0f), 1e-5);
+  EXPECT_TRUE(std::isnan(err.at<float>(0, 2)));
+}
+
+TEST(studio, depth_from_coords_is_the_camera_z) {
+  PinholeCamera cam{4, 3, 2, 2, 1.5, 1};
+  Rigid3 world_from_cam(rotation_from_axis_angle({0.1, -0.2, 0.3}), {1, 2, 3});
+  cv::Mat coords(3, 4, CV_32FC3);
+  for (int v = 0; v < 3; ++v)
+    for (int u = 0; u < 4; ++u) {
+      Eigen::Vector3d p = world_from_cam * cam.backproject(u, v, 1.0 + 0.5 * u);
+      coords.at<cv::Vec3f>(v, u) = cv::Vec3f(p.x(), p.y(), p.z());
+    }
+  cv::Mat d = ui::depth_from_coords(coords, world_from_cam);
+  for (int u = 0; u < 4; ++u) EXPECT_NEAR(d.at<float>(1, u), 1.0 + 0.5 * u, 1e-5);
+}
+
+TEST(studio, orbit_camera_looks_at_the_box_and_moves) {
+  ui::Bounds3 b;
+  b.min = {-1, -2, 0};
+  b.max = {3, 2, 2};
+  ui::OrbitCamera cam;
+  cam.reset(b, Eigen::Vector3f::UnitZ());
+  Eigen::Matrix4f vp = cam.projection(1.5f) * cam.view();
+  Eigen::Vector4f c = vp * Eigen::Vector4f(1, 0, 1, 1);  // the box centre lands in the middle of the image
+  EXPECT_NEAR(c.x() / c.w(), 0.0, 1e-4);
+  EXPECT_NEAR(c.y() / c.w(), 0.0, 1e-4);
+  EXPECT_GT(cam.eye().z(), 1.0f);  // looking down from above
+  // Every corner of the box is in view.
+  for (int i = 0; i < 8; ++i) {
+    Eigen::Vector4f p(i & 1 ? b.max.x() : b.min.x(), i & 2 ? b.max.y() : b.min.y(), i & 4 ? b.max.z() : b.min.z(), 1);
+    Eigen::Vector4f q = vp * p;
+    EXPECT_LT(std::abs(q.x() / q.w()), 1.0f);
+    EXPECT_LT(std::abs(q.y() / q.w()), 1.0f);
+  }
+  const float d0 = cam.distance();
+  cam.zoom(2);
+  EXPECT_LT(cam.distance(), d0);
+  Eigen::Vector3f eye0 = cam.eye();
+  cam.orbit(50, 0);
+  EXPECT_NEAR((cam.eye() - cam.target()).norm(), cam.distance(), 1e-4);
+  EXPECT_GT((cam.eye() - eye0).norm(), 0.1f);
+  Eigen::Vector3f t0 = cam.target();
+  cam.pan(30, 0, 400);
+  EXPECT_GT((cam.target() - t0).norm(), 0.01f);
+}
+
+TEST(studio, frustum_has_apex_at_the_camera_centre) {
+  ui::LineSet lines;
+  Rigid3 world_from_cam(Eigen::Matrix3d::Identity(), {1, 2, 3});
+  ui::add_frustum(lines, world_from_cam, PinholeCamera{}, 0.5f, {1, 2, 3});
+  ASSERT_GE(lines.vertex_count(), 16u);
+  EXPECT_EQ(lines.vertex_count() % 2, 0u);
+  EXPECT_FLOAT_EQ(lines.xyz[0], 1.0f);  // the first segment starts at the centre
+  EXPECT_FLOAT_EQ(lines.xyz[2], 3.0f);
+  EXPECT_NEAR(lines.xyz[5], 3.5f, 1e-5);  // and ends on the image plane at 0.5 m
+}
+
+TEST(studio, scene_geometry_respects_the_budget_and_is_deterministic) {
+  fs::path dir = scene();
+  ui::GeometryOptions o;
+  o.point_budget = 5000;
+  ui::SceneGeometry a = ui::build_scene_geometry(dir, SceneOptions{}, o),
+                    b = ui::build_scene_geometry(dir, SceneOptions{}, o);
+  ASSERT_TRUE(a.error.empty()) << a.error;
+  EXPECT_EQ(a.point_count(), 5000u);
+  EXPECT_EQ(a.xyz, b.xyz);
+  EXPECT_TRUE(a.complete);
+  EXPECT_EQ(a.frames_used, 4);
+  ASSERT_EQ(a.trajectories.size(), 2u);  // one training and one test sequence
+  EXPECT_EQ(a.trajectories[0].positions.size(), 4u);
+  EXPECT_GT(a.up.z(), 0.8f);  // the synthetic world is z-up
+  for (size_t i = 0; i < a.point_count(); i += 97)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_GE(a.xyz[3 * i + c], a.bounds.min[c] - 0.5f);
+      EXPECT_LE(a.xyz[3 * i + c], a.bounds.max[c] + 0.5f);
+    }
+  ui::SceneGeometry bad = ui::build_scene_geometry("/no/such/scene", SceneOptions{}, o);
+  EXPECT_FALSE(bad.error.empty());
+}
+
+TEST(studio, latest_worker_runs_the_newest_request) {
+  std::atomic<int> started{0};
+  ui::LatestWorker<int, int> worker([&](const int& x, const std::function<bool()>&) {
+    ++started;
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    return x * 10;
+  });
+  for (int i = 1; i <= 20; ++i) worker.request(i);
+  for (int k = 0; k < 200 && (worker.busy() || !worker.result()); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(worker.result());
+  EXPECT_EQ(*worker.result(), 200);
+  EXPECT_LT(started.load(), 20);  // the stale requests in between were dropped
+}
+
+TEST(studio, recent_scenes_are_newest_first_without_duplicates) {
+  test::TempDir tmp;
+  fs::path file = tmp.path() / "scr" / "recent.json";
+  std::vector<std::string> r = ui::load_recent_scenes(file);
+  EXPECT_TRUE(r.empty());
+  r = ui::remember_scene(file, r, "/a");
+  r = ui::remember_scene(file, r, "/b");
+  r = ui::remember_scene(file, r, "/a");
+  EXPECT_EQ(ui::load_recent_scenes(file), (std::vector<std::string>{"/a", "/b"}));
+  for (int i = 0; i < 30; ++i) r = ui::remember_scene(file, r, "/s" + std::to_string(i));
+  EXPECT_EQ(ui::load_recent_scenes(file).size(), ui::kMaxRecent);
 }
 
 }  // namespace scr

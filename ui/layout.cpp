@@ -1,0 +1,34 @@
+#include "layout.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+
+namespace scr::ui {
+
+StudioLayout default_layout(float x, float y, float w, float h) {
+  StudioLayout l;
+  const float gap = 4.0f;
+  const float left_w = std::clamp(w * 0.22f, 260.0f, 380.0f);
+  const float right_x = x + left_w + gap, right_w = w - left_w - gap;
+  const float top_h = std::clamp(h * 0.36f, 200.0f, 420.0f);
+  const float bottom_y = y + top_h + gap, bottom_h = h - top_h - gap;
+  const float train_w = std::clamp(right_w * 0.42f, 360.0f, 640.0f);
+  l.scene = {x, y, left_w, h};
+  l.images = {right_x, y, right_w, top_h};
+  l.view3d = {right_x, bottom_y, right_w - train_w - gap, bottom_h};
+  l.training = {right_x + right_w - train_w, bottom_y, train_w, bottom_h};
+  return l;
+}
+
+bool is_panel_name(const std::string& name) {
+  return name == "all" || name == "scene" || name == "images" || name == "3d" || name == "training";
+}
+
+void place_next_window(const PanelRect& r, bool always) {
+  ImGuiCond cond = always ? ImGuiCond_Always : ImGuiCond_FirstUseEver;
+  ImGui::SetNextWindowPos(ImVec2(r.x, r.y), cond);
+  ImGui::SetNextWindowSize(ImVec2(r.w, r.h), cond);
+}
+
+}  // namespace scr::ui
