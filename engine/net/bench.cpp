@@ -11,6 +11,7 @@ namespace scr {
 namespace {
 
 torch::Device to_device(const std::string& name) {
+  at::globalContext().setFlushDenormal(true);  // as in training and inference (model.cpp)
   return resolve_device(name) == "cuda" ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
 }
 
