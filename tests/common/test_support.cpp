@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 
+#include "core/error.h"
 #include "core/rng.h"
 #include "data/synth.h"
 
@@ -54,6 +55,15 @@ fs::path small_synthetic_scene(const std::string& preset, int width, int height,
   render_synthetic_scene(o, dir);
   made[key] = dir;
   return dir;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
 }
 
 fs::path build_dir() {

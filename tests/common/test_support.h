@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -34,6 +35,9 @@ class TempDir {
 // `train_frames` / `test_frames` in one training and one test sequence. Lives in the process's temp folder.
 fs::path small_synthetic_scene(const std::string& preset = "room", int width = 160, int height = 120,
                                int train_frames = 12, int test_frames = 6, uint64_t seed = 7);
+
+// Runs `f`; returns the message of the scr::Error it throws, or "" when it throws none.
+std::string error_of(const std::function<void()>& f);
 
 // The binary folder of the build (for running `scr` from tests): $SCR_BUILD_DIR.
 fs::path build_dir();

@@ -14,14 +14,7 @@
 namespace scr {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::error_of;
 
 // A writable copy of a small synthetic scene.
 fs::path copy_scene(const test::TempDir& dir) {
