@@ -12,13 +12,21 @@ Args::Args(std::string command, std::string summary) : command_(std::move(comman
   flag("help", "show this help and exit");
 }
 
+// Two options of one name would silently shadow each other (the first wins in get()): a programming error.
+void Args::check_new_name(const std::string& name) const {
+  for (const Spec& s : specs_)
+    if (s.name == name) throw std::logic_error("scr " + command_ + ": option --" + name + " declared twice");
+}
+
 Args& Args::flag(const std::string& name, const std::string& help) {
+  check_new_name(name);
   specs_.push_back({name, "", help, "", true});
   return *this;
 }
 
 Args& Args::option(const std::string& name, const std::string& value_name, const std::string& help,
                    const std::string& default_value) {
+  check_new_name(name);
   specs_.push_back({name, value_name, help, default_value, false});
   return *this;
 }
@@ -149,7 +157,7 @@ std::string Args::help() const {
 }
 
 void add_scene_options(Args& args, bool with_resolution) {
-  args.option("config", "FILE", "scene config JSON (cameras, registration); default <scene>/scr_scene.json if present, else 7-Scenes values")
+  args.option("scene-config", "FILE", "scene config JSON (cameras, registration); default <scene>/scr_scene.json if present, else 7-Scenes values")
       .option("registration", "MODE", "depth registration: calibrated (7-Scenes default) or none (registered depth); overrides the config")
       .option("cache", "DIR", "cache directory for scene coordinates", default_cache_dir().string())
       .flag("no-cache", "do not read or write the scene-coordinate cache")
@@ -159,7 +167,7 @@ void add_scene_options(Args& args, bool with_resolution) {
 
 SceneOptions scene_options_from(const Args& args) {
   SceneOptions o;
-  o.config_file = args.get("config");
+  o.config_file = args.get("scene-config");
   o.registration = args.get("registration");
   o.cache_dir = args.get("cache");
   o.use_cache = !args.has("no-cache");

@@ -40,6 +40,7 @@ class Args {
   std::string help() const;
 
  private:
+  void check_new_name(const std::string& name) const;
   struct Spec {
     std::string name, value_name, help, default_value;
     bool is_flag = false;

@@ -1,0 +1,5 @@
+# app/scr as a whole: every command's --help works and declares each option once.
+scr_add_test(test_cli
+  SOURCES test_cli_help.cpp
+  DEPS scr::core scr_test_common)
+add_dependencies(test_cli scr)
