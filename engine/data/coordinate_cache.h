@@ -1,5 +1,5 @@
 // A disk cache of scene coordinate images, so each scene's coordinates are made once. Entries live under
-// <cache_dir>/coords-v1/<scene hash>/<W>x<H>-<registration>/<seq>/<frame>.bin (float32 x 3 per pixel, NaN
+// <cache_dir>/coords-v2/<scene hash>/<W>x<H>-<registration>/<seq>/<frame>.bin (float32 x 3 per pixel, NaN
 // where invalid: 3.7 MB a frame at 640x480, 230 kB at 160x120). Each entry records the key it was made
 // from (source files' sizes and mtimes, the scene config, the resolution); a mismatch is a miss. The cache
 // never writes into the scene folder, and a cache directory that cannot be written disables it with a warning.

@@ -20,9 +20,12 @@ struct CoordinateImage {
 
 // Scene coordinates for the pixels of `out_camera` (the frame's camera, possibly scaled). `depth` is the
 // CV_16UC1 depth image; `frame_camera` is the frame's camera at full resolution: the colour camera in
-// kCalibrated, the depth camera (registered to colour) in kNone. Every depth point is projected into out_camera and rounded to the nearest pixel; where
-// several land on one pixel the nearest (smallest z) wins. Each valid output coordinate therefore projects
-// within 0.5 px of its pixel centre in out_camera.
+// kCalibrated, the depth camera (registered to colour) in kNone. Every depth point is projected into the
+// full-resolution frame camera and rounded to the nearest pixel; where several land on one pixel the nearest
+// (smallest z) wins. When out_camera is the frame camera, that is the result (each coordinate projects within
+// 0.5 px of its pixel centre). At another resolution each output pixel gets the point on its centre ray,
+// from the inverse depth interpolated between the four full-resolution pixels around it, and is invalid at
+// depth edges and holes there (see the .cpp): it projects onto its pixel centre.
 CoordinateImage compute_scene_coordinates(const cv::Mat& depth, const Rigid3& world_from_file_cam,
                                           const SceneConfig& config, const PinholeCamera& frame_camera,
                                           const PinholeCamera& out_camera);

@@ -100,7 +100,7 @@ Scene Scene::open(const fs::path& dir, const SceneOptions& options) {
 
   if (options.use_cache) {
     fs::path root = options.cache_dir.empty() ? default_cache_dir() : options.cache_dir;
-    s.cache_ = CoordinateCache(root / "coords-v1" / hex64(fnv1a64(s.dir_.string())));
+    s.cache_ = CoordinateCache(root / "coords-v2" / hex64(fnv1a64(s.dir_.string())));
   }
   return s;
 }

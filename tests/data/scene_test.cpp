@@ -123,7 +123,9 @@ TEST(data, downscaled_frame_has_scaled_intrinsics_and_consistent_coordinates) {
   EXPECT_EQ(b.width(), 80);
   EXPECT_DOUBLE_EQ(b.camera.fx, a.camera.fx / 4);
   EXPECT_DOUBLE_EQ(b.camera.cx, (a.camera.cx + 0.5) / 4 - 0.5);
-  EXPECT_LE(max_reprojection_px(b), 0.5 + 1e-3);
+  // Each coordinate lies on its pixel's centre ray (a point from elsewhere in the pixel's footprint, as
+  // the nearest-depth choice of a z-buffer gives, would be up to 0.5 px off: a bias the solver sees).
+  EXPECT_LE(max_reprojection_px(b), 0.01);
   EXPECT_GT(b.valid_count(), 0.5 * 80 * 60);
   // The small frame's coordinate at a pixel is near the full frame's at the matching pixel (away from edges).
   int near = 0, total = 0;
