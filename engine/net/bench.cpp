@@ -6,12 +6,13 @@
 
 #include "net/coord_net.h"
 #include "net/model.h"
+#include "net/model_impl.h"
 
 namespace scr {
 namespace {
 
 torch::Device to_device(const std::string& name) {
-  at::globalContext().setFlushDenormal(true);  // as in training and inference (model.cpp)
+  net::configure_cpu_runtime();  // as in training and inference (model_impl.h)
   return resolve_device(name) == "cuda" ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
 }
 

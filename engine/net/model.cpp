@@ -1,6 +1,9 @@
 #include "net/model.h"
 
+#include <malloc.h>
 #include <unistd.h>
+
+#include <mutex>
 
 #include <opencv2/imgproc.hpp>
 
@@ -54,6 +57,16 @@ std::string resolve_device(const std::string& name) {
 }
 
 namespace net {
+
+void configure_cpu_runtime() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    at::globalContext().setFlushDenormal(true);
+    // 32 MB is glibc's largest mmap threshold on 64-bit; trimming only above 1 GB of free heap.
+    ::mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+    ::mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+  });
+}
 
 torch::Tensor colors_to_tensor(const std::vector<cv::Mat>& colors) {
   const int h = colors[0].rows, w = colors[0].cols;
@@ -110,7 +123,7 @@ int64_t Model::parameter_count() const { return net::parameter_count(*impl_->net
 
 Model Model::create(const ModelConfig& config, const std::string& device, uint64_t seed) {
   config.check();
-  at::globalContext().setFlushDenormal(true);  // denormals slow CPU inference and training many times
+  net::configure_cpu_runtime();
   auto impl = std::make_shared<Impl>();
   impl->config = config;
   impl->device_name = resolve_device(device);

@@ -18,6 +18,12 @@ struct Model::Impl {
 
 namespace net {
 
+// Process-wide CPU settings for training and inference, idempotent: flush denormal floats to zero (tiny
+// gradients and Adam moments made steps several times slower), and keep freed memory in glibc's heap
+// (by default it hands the tensors' buffers back to the kernel and page-faults them in again every step:
+// a profile of the cpu preset showed 12 % of its time in page faults; docs/training.md has the speed-up).
+void configure_cpu_runtime();
+
 // Colour CV_8UC3 RGB images (all of one size) -> B x 3 x H x W float, normalised to about [-2, 2].
 torch::Tensor colors_to_tensor(const std::vector<cv::Mat>& colors);
 // Coordinates CV_32FC3 (NaN invalid) -> B x 3 x H x W (NaN replaced by 0, centre subtracted) and mask B x 1 x H x W.

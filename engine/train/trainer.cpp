@@ -176,8 +176,7 @@ void TrainingSession::publish(std::shared_ptr<const TrainSnapshot> s) {
 void TrainingSession::run(Job& job) {
   const TrainOptions& o = request_.options;
   const fs::path& out = request_.out_dir;
-  // Denormal floats (tiny gradients, Adam's second moments) make CPU arithmetic many times slower.
-  at::globalContext().setFlushDenormal(true);
+  net::configure_cpu_runtime();  // denormals, allocator (net/model_impl.h)
   torch::set_num_threads(o.torch_threads > 0 ? o.torch_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   std::error_code ec;
   fs::create_directories(out, ec);
