@@ -21,8 +21,24 @@ StudioLayout default_layout(float x, float y, float w, float h) {
   return l;
 }
 
+ToolLayout tool_layout(float x, float y, float w, float h) {
+  ToolLayout l;
+  const float gap = 4.0f;
+  const float tool_w = std::clamp(w * 0.55f, 420.0f, std::max(420.0f, w - 300.0f));
+  const float right_x = x + tool_w + gap, right_w = w - tool_w - gap;
+  const float top_h = std::clamp(h * 0.34f, 160.0f, 400.0f);
+  l.tool = {x, y, tool_w, h};
+  l.images = {right_x, y, right_w, top_h};
+  l.view3d = {right_x, y + top_h + gap, right_w, h - top_h - gap};
+  return l;
+}
+
+bool is_tool_name(const std::string& name) {
+  return name == "training" || name == "augment" || name == "ransac" || name == "inspector" || name == "live";
+}
+
 bool is_panel_name(const std::string& name) {
-  return name == "all" || name == "scene" || name == "images" || name == "3d" || name == "training";
+  return name == "all" || name == "scene" || name == "images" || name == "3d" || is_tool_name(name);
 }
 
 void place_next_window(const PanelRect& r, bool always) {

@@ -1,0 +1,174 @@
+#include "ransac_trace.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+
+#include "core/error.h"
+
+#include "core/rng.h"
+#include "solver/ransac.h"
+
+namespace scr::ui {
+namespace {
+
+PoseError infinite_error() {
+  PoseError e;
+  e.rotation_deg = e.translation_m = std::numeric_limits<double>::infinity();
+  return e;
+}
+
+// Marks of `cam_from_world` over the problem's correspondences (mapped back to the input's indices).
+std::vector<Mark> marks_of(const PnpProblem& problem, size_t n, const Rigid3& cam_from_world, double tau,
+                           std::vector<int>& scratch) {
+  std::vector<Mark> marks(n, Mark::kUnusable);
+  for (int i = 0; i < problem.size(); ++i) marks[problem.source_index(i)] = Mark::kOutlier;
+  const int count = problem.collect_inliers(cam_from_world, tau, scratch.data());
+  for (int j = 0; j < count; ++j) marks[problem.source_index(scratch[j])] = Mark::kInlier;
+  return marks;
+}
+
+}  // namespace
+
+std::string CoordinateSource::label() const {
+  if (!oracle) return "model";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "ground truth, noise %g px, %g%% outliers (%s)", noise_px, outlier_ratio * 100.0,
+                outlier_mode.c_str());
+  return buf;
+}
+
+OracleOptions oracle_options(const CoordinateSource& s, const SolverOptions& solver, uint64_t seed) {
+  OracleOptions o;
+  o.noise_px = s.noise_px;
+  o.outlier_ratio = s.outlier_ratio;
+  o.outlier_mode = s.outlier_mode;
+  o.seed = seed;
+  o.solver = solver;
+  o.solver.trace = false;
+  return o;
+}
+
+uint64_t model_solver_seed(uint64_t seed, int index) { return Rng::derive(seed, static_cast<uint64_t>(index)); }
+uint64_t oracle_noise_seed(uint64_t seed, int index) {
+  return Rng::derive(Rng::derive(seed, 1), static_cast<uint64_t>(index));
+}
+uint64_t oracle_solver_seed(uint64_t seed, int index) {
+  return Rng::derive(Rng::derive(seed, 2), static_cast<uint64_t>(index));
+}
+
+void oracle_correspondences(RansacRun& run, const Frame& frame, const PinholeCamera& image_camera,
+                            const OracleOptions& options, uint64_t noise_seed) {
+  run.correspondences = grid_correspondences(frame.coords, frame.camera, image_camera, options.grid);
+  std::vector<Eigen::Vector3d> before;
+  for (const Correspondence& c : run.correspondences) before.push_back(c.p_world);
+  perturb_correspondences(run.correspondences, options, noise_seed);
+  run.planted.assign(run.correspondences.size(), 0);
+  for (size_t i = 0; i < before.size(); ++i)
+    run.planted[i] = is_usable(run.correspondences[i]) && run.correspondences[i].p_world != before[i];
+}
+
+void solve_and_analyse(RansacRun& run, const SolverOptions& solver, uint64_t solver_seed) {
+  run.solver = solver;
+  run.solver.trace = true;
+  run.result = solve_pose(run.correspondences, run.image_camera, run.solver, solver_seed);
+  const size_t n = run.correspondences.size();
+  const PnpProblem problem(run.correspondences, run.image_camera);
+  std::vector<int> scratch(std::max(1, problem.size()));
+  const double tau = run.solver.inlier_threshold_px;
+  const SolverTrace& t = run.result.trace;
+  run.hypothesis_marks.clear();
+  run.max_score = 0;
+  for (const HypothesisTrace& h : t.hypotheses) {
+    if (h.valid)
+      run.hypothesis_marks.push_back(marks_of(problem, n, h.cam_from_world, tau, scratch));
+    else
+      run.hypothesis_marks.emplace_back(n, Mark::kUnusable);
+    run.max_score = std::max(run.max_score, h.score);
+  }
+  run.refinement.clear();
+  Rigid3 previous = t.winner >= 0 ? t.hypotheses[t.winner].cam_from_world : Rigid3();
+  for (const RefinementStepTrace& s : t.refinement) {
+    RefinementView v;
+    v.inliers = static_cast<int>(s.inliers.size());
+    v.used = static_cast<int>(s.used.size());
+    v.rms_before_px = s.rms_before_px;
+    v.rms_after_px = s.rms_after_px;
+    v.change = pose_error(s.cam_from_world.inverse(), previous.inverse());
+    previous = s.cam_from_world;
+    v.marks.assign(n, Mark::kUnusable);
+    for (int i = 0; i < problem.size(); ++i) v.marks[problem.source_index(i)] = Mark::kOutlier;
+    for (int i : s.inliers) v.marks[i] = Mark::kInlier;
+    v.used_mask.assign(n, 0);
+    for (int i : s.used) v.used_mask[i] = 1;
+    run.refinement.push_back(std::move(v));
+  }
+  run.final_marks.assign(n, Mark::kUnusable);
+  for (int i = 0; i < problem.size(); ++i) run.final_marks[problem.source_index(i)] = Mark::kOutlier;
+  for (int i : run.result.inliers) run.final_marks[i] = Mark::kInlier;
+  run.winner_error = t.winner >= 0 ? pose_error(t.hypotheses[t.winner].cam_from_world.inverse(), run.world_from_cam_gt)
+                                   : infinite_error();
+  run.final_error =
+      run.result.success ? pose_error(run.result.world_from_cam, run.world_from_cam_gt) : infinite_error();
+}
+
+void set_solver_option(SolverOptions& solver, uint64_t& seed, const std::string& text) {
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) throw Error("'" + text + "': expected KEY=VALUE");
+  const std::string key = text.substr(0, eq), v = text.substr(eq + 1);
+  char* end = nullptr;
+  const double value = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end || !std::isfinite(value)) throw Error("'" + text + "': the value is not a number");
+  auto integer = [&]() {
+    if (value != std::floor(value) || std::abs(value) > 2e9) throw Error("'" + text + "': expected an integer");
+    return static_cast<int>(value);
+  };
+  SolverOptions o = solver;
+  if (key == "hypotheses" || key == "K") {
+    o.hypotheses = integer();
+  } else if (key == "inlier_threshold_px" || key == "tau") {
+    o.inlier_threshold_px = value;
+  } else if (key == "refinement_steps" || key == "R") {
+    o.refinement_steps = integer();
+  } else if (key == "refinement_max_inliers" || key == "P") {
+    o.refinement_max_inliers = integer();
+  } else if (key == "refinement_min_inliers" || key == "Q") {
+    o.refinement_min_inliers = integer();
+  } else if (key == "seed") {
+    if (value < 0 || value != std::floor(value)) throw Error("'" + text + "': the seed is a non-negative integer");
+    seed = static_cast<uint64_t>(value);
+    return;
+  } else {
+    throw Error("solver option '" + key +
+                "' does not exist (hypotheses, inlier_threshold_px, refinement_steps, refinement_max_inliers, "
+                "refinement_min_inliers, seed)");
+  }
+  o.check();
+  solver = o;
+}
+
+int player_step_count(const RansacRun& run) {
+  return static_cast<int>(run.result.trace.hypotheses.size() + run.result.trace.refinement.size()) + 1;
+}
+
+PlayerStep player_step(const RansacRun& run, int step) {
+  const int k = static_cast<int>(run.result.trace.hypotheses.size());
+  const int r = static_cast<int>(run.result.trace.refinement.size());
+  step = std::clamp(step, 0, k + r);
+  if (step < k) return {PlayerStep::Kind::kHypothesis, step};
+  if (step < k + r) return {PlayerStep::Kind::kRefinement, step - k};
+  return {PlayerStep::Kind::kFinal, 0};
+}
+
+const std::vector<Mark>& step_marks(const RansacRun& run, int step) {
+  const PlayerStep s = player_step(run, step);
+  if (s.kind == PlayerStep::Kind::kHypothesis && s.index < static_cast<int>(run.hypothesis_marks.size()))
+    return run.hypothesis_marks[s.index];
+  if (s.kind == PlayerStep::Kind::kRefinement && s.index < static_cast<int>(run.refinement.size()))
+    return run.refinement[s.index].marks;
+  return run.final_marks;
+}
+
+}  // namespace scr::ui
