@@ -1,13 +1,16 @@
-// scr-studio: the desktop app over the engine (scene browser, coordinate images, 3D view, live training).
-// Also the modes the tests and benchmarks use: --screenshot F.png (render, save the window, exit) and --bench.
+// scr-studio: the desktop app over the engine (scene browser, coordinate images, 3D view, live training; the
+// augmentation lab, RANSAC player, failure inspector and live localisation). Also the modes the tests and
+// benchmarks use: --screenshot F.png (render, save the window, exit), --state-json F and --bench.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 
 #include "app_shell.h"
+#include "augment_lab.h"
 #include "bench.h"
 #include "core/error.h"
+#include "core/json_io.h"
 #include "layout.h"
 #include "recent_scenes.h"
 #include "studio_app.h"
@@ -29,7 +32,34 @@ const char* kUsage =
     "                       (with --train: until the run ends), save the window as PNG, exit 0\n"
     "                       (3: timed out waiting, the picture is still written)\n"
     "  --frames N           frames before the screenshot\n"
-    "  --panel NAME         what the window shows: all (default) | scene | images | 3d | training\n"
+    "  --panel NAME         what the window shows: all (default) | scene | images | 3d | training | augment |\n"
+    "                       ransac | inspector | live (ransac, inspector, live: with the image panels and 3D view)\n"
+    "  --tool NAME          the Tools tab shown first in the full layout: training (default) | augment | ransac |\n"
+    "                       inspector | live\n"
+    "  --frame ID           browse this frame first (e.g. seq-02/frame-000003)\n"
+    "  --state-json F       on exit, write what the panels show as JSON (frame, tools, where overlays are drawn)\n"
+    "augmentation lab:\n"
+    "  --aug KEY=VALUE      set a range / probability (keys of the \"augmentation\" object of a training config,\n"
+    "                       e.g. scale_min=0.9; a share p_2d / p_3d / p_original rescales the other two); repeatable\n"
+    "  --aug-seed N         the preview's seed (default 1; Shuffle draws a new one)\n"
+    "  --aug-count N        samples in the preview (default 8)\n"
+    "  --aug-mode MODE      preview: mix (as training draws, default) | 2d | 3d\n"
+    "  --aug-mask           overlay the mask (pixels without a label) on the preview\n"
+    "  --aug-use            put the lab's ranges into the training options at start (\"Use for training\")\n"
+    "  --aug-save F         write the lab's ranges as a `scr train --config` file at start (\"Save\")\n"
+    "RANSAC player, inspector, live localisation:\n"
+    "  --solver KEY=VALUE   hypotheses (K), inlier_threshold_px (tau), refinement_steps (R), refinement_max_inliers\n"
+    "                       (P), refinement_min_inliers (Q), seed; repeatable\n"
+    "  --oracle NOISE[,OUT] use ground-truth coordinates with NOISE px of noise and the share OUT of outliers\n"
+    "                       instead of the model (as `scr localize --oracle --noise-px NOISE --outliers OUT`)\n"
+    "  --ransac-step N      the player's step shown: 0..K-1 the hypotheses, then the refinement steps, then the\n"
+    "                       final pose (default 0)\n"
+    "  --evaluate           the inspector evaluates the test split at once (a screenshot waits for it)\n"
+    "  --inspect-row N      then sort worst first and open row N (0: the worst frame) in every panel\n"
+    "  --export-figures DIR then write Figure 3/4 as PNG to DIR (the files of `scr eval --report`)\n"
+    "  --live fast|realtime play the live localisation of a test sequence at once (a screenshot waits for its end\n"
+    "                       and the frame rate is printed on exit)\n"
+    "  --live-sequence NAME the test sequence to play (default the first)\n"
     "  --timeout S          screenshot: give up waiting after S seconds (default 300)\n"
     "  --bench              measure GUI frame times (idle, orbit, training, training + orbit) and the time to\n"
     "                       the first full frame; prints a table and JSON; --points defaults to 1000000\n"
@@ -42,6 +72,14 @@ const char* kUsage =
 [[noreturn]] void usage_error(const std::string& message) {
   std::fprintf(stderr, "scr-studio: %s\n\n%s", message.c_str(), kUsage);
   std::exit(2);
+}
+
+double to_double(const std::string& name, const std::string& v, double lo, double hi) {
+  char* end = nullptr;
+  double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end || !(x >= lo && x <= hi))
+    usage_error(name + " '" + v + "': expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return x;
 }
 
 int to_int(const std::string& name, const std::string& v, long lo, long hi) {
@@ -60,7 +98,8 @@ int main(int argc, char** argv) {
   scr::studio::StudioOptions app;
   bool bench = false, points_given = false, fps_given = false, idle_given = false;
   int bench_frames = 300;
-  std::string bench_json;
+  std::string bench_json, state_json;
+  bool tool_given = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -86,7 +125,71 @@ int main(int argc, char** argv) {
     } else if (a == "--panel") {
       app.panel = value();
       if (!scr::ui::is_panel_name(app.panel))
-        usage_error("--panel '" + app.panel + "': expected all, scene, images, 3d or training");
+        usage_error("--panel '" + app.panel +
+                    "': expected all, scene, images, 3d, training, augment, ransac, inspector or live");
+    } else if (a == "--tool") {
+      app.tool = value();
+      tool_given = true;
+      if (!scr::ui::is_tool_name(app.tool))
+        usage_error("--tool '" + app.tool + "': expected training, augment, ransac, inspector or live");
+    } else if (a == "--frame") {
+      app.frame = value();
+    } else if (a == "--state-json") {
+      state_json = value();
+    } else if (a == "--aug") {
+      const std::string v = value();
+      try {
+        scr::ui::set_augment_option(app.augmentation, v);
+      } catch (const std::exception& e) {
+        usage_error(std::string("--aug ") + e.what());
+      }
+    } else if (a == "--aug-seed") {
+      app.aug_seed = static_cast<uint64_t>(to_int(a, value(), 0, 2000000000));
+    } else if (a == "--aug-count") {
+      app.aug_count = to_int(a, value(), 1, 16);
+    } else if (a == "--aug-mode") {
+      const std::string m = value();
+      if (m == "mix")
+        app.aug_mode = 0;
+      else if (m == "2d")
+        app.aug_mode = 1;
+      else if (m == "3d")
+        app.aug_mode = 2;
+      else
+        usage_error("--aug-mode '" + m + "': expected mix, 2d or 3d");
+    } else if (a == "--aug-mask") {
+      app.aug_mask = true;
+    } else if (a == "--aug-use") {
+      app.aug_use = true;
+    } else if (a == "--aug-save") {
+      app.aug_save = value();
+    } else if (a == "--solver") {
+      const std::string v = value();
+      try {
+        scr::ui::set_solver_option(app.solver, app.solver_seed, v);
+      } catch (const std::exception& e) {
+        usage_error(std::string("--solver ") + e.what());
+      }
+    } else if (a == "--oracle") {
+      const std::string v = value();
+      const size_t comma = v.find(',');
+      app.source.oracle = true;
+      app.source.noise_px = to_double(a, v.substr(0, comma), 0, 1e4);
+      if (comma != std::string::npos) app.source.outlier_ratio = to_double(a, v.substr(comma + 1), 0, 1);
+    } else if (a == "--ransac-step") {
+      app.ransac_step = to_int(a, value(), 0, 2000000000);
+    } else if (a == "--evaluate") {
+      app.evaluate = true;
+    } else if (a == "--inspect-row") {
+      app.inspect_row = to_int(a, value(), 0, 100000000);
+    } else if (a == "--export-figures") {
+      app.export_figures = value();
+    } else if (a == "--live") {
+      app.live = value();
+      if (app.live != "fast" && app.live != "realtime")
+        usage_error("--live '" + app.live + "': expected fast or realtime");
+    } else if (a == "--live-sequence") {
+      app.live_sequence = value();
     } else if (a == "--timeout") {
       shell.screenshot_timeout_s = to_int(a, value(), 1, 86400);
     } else if (a == "--train") {
@@ -122,6 +225,9 @@ int main(int argc, char** argv) {
   if (bench && !shell.screenshot.empty()) usage_error("--bench and --screenshot do not go together");
   if (bench && app.scene_dir.empty()) usage_error("--bench needs --scene");
   if (bench && !points_given) app.point_budget = 1000000;
+  if ((app.inspect_row >= 0 || !app.export_figures.empty()) && !app.evaluate)
+    usage_error("--inspect-row and --export-figures need --evaluate");
+  if (!tool_given && scr::ui::is_tool_name(app.panel)) app.tool = app.panel;
   app.screenshot = !shell.screenshot.empty() || bench;
   // Screenshot runs leave the CPU to the work they wait for (training, loading).
   if (!shell.screenshot.empty() && !fps_given) shell.max_fps = 30;
@@ -153,6 +259,9 @@ int main(int argc, char** argv) {
         },
         [&] { return studio.ready(); }, [&] { return studio.animating(); });
     if (rc == 3) std::fprintf(stderr, "scr-studio: still waiting for:%s\n", studio.waiting_for().c_str());
+    std::printf("%s", studio.exit_report().c_str());
+    std::fflush(stdout);
+    if (!state_json.empty()) scr::save_json_file(state_json, studio.state_json());
     return rc;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "scr-studio: %s\n", e.what());

@@ -14,8 +14,6 @@
 namespace scr::studio {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 std::string summarise_camera(const PinholeCamera& c) {
   char buf[160];
   std::snprintf(buf, sizeof buf, "%dx%d fx %.1f fy %.1f cx %.1f cy %.1f", c.width, c.height, c.fx, c.fy, c.cx, c.cy);
@@ -91,6 +89,15 @@ StudioApp::StudioApp(StudioOptions options)
       model_worker_([](const ui::ModelRequest& r, const std::function<bool()>&) { return ui::load_model(r); }),
       thumb_worker_([](const ui::ThumbnailRequest& r, const std::function<bool()>& cancelled) {
         return ui::load_thumbnails(r, cancelled);
+      }),
+      aug_worker_(
+          [](const ui::AugmentPreviewRequest& r, const std::function<bool()>&) { return ui::make_augment_preview(r); }),
+      ransac_worker_(
+          [scenes = std::make_shared<ui::RansacScenes>()](const ui::RansacRequest& r, const std::function<bool()>&) {
+            return ui::run_ransac_request(*scenes, r);
+          }),
+      eval_worker_([](const ui::EvaluationRequest& r, const std::function<bool()>& cancelled) {
+        return ui::run_evaluation(r, cancelled);
       }) {
   if (options_.recent_file.empty()) options_.recent_file = ui::default_recent_file();
   recent_ = ui::load_recent_scenes(options_.recent_file);
@@ -104,9 +111,19 @@ StudioApp::StudioApp(StudioOptions options)
     }
   }
   if (options_.train_steps > 0) t.max_steps = options_.train_steps;
+  init_tools();
   if (!options_.train_out.empty())
     std::snprintf(training_state_.out_dir, sizeof training_state_.out_dir, "%s", options_.train_out.c_str());
   if (!options_.scene_dir.empty()) open_scene(options_.scene_dir);
+  if (scene_ && !options_.frame.empty()) {
+    try {
+      if (!select_frame(summary_, browser_, FrameId::parse(options_.frame)))
+        notify("--frame " + options_.frame + ": no such frame in this scene", true);
+      on_frame_selected();
+    } catch (const std::exception& e) {
+      notify(std::string("--frame: ") + e.what(), true);
+    }
+  }
   if (!options_.model_dir.empty()) {
     std::snprintf(training_state_.model_dir, sizeof training_state_.model_dir, "%s", options_.model_dir.c_str());
     model_worker_.request({options_.model_dir, options_.device});
@@ -121,6 +138,7 @@ StudioApp::StudioApp(StudioOptions options)
 }
 
 StudioApp::~StudioApp() {
+  if (live_) live_->stop();
   if (session_) session_->stop();
 }
 
@@ -163,6 +181,7 @@ void StudioApp::open_scene(const std::string& dir_text) {
                   default_model_dir(summary_.name).c_str());
   recent_ = ui::remember_scene(options_.recent_file, recent_, summary_.path);
 
+  reset_tools();
   geometry_.reset();
   frame_.reset();
   requested_frame_.reset();
@@ -228,6 +247,7 @@ void StudioApp::show_frame(std::shared_ptr<const ui::LoadedFrame> f) {
   refresh_coordinate_images();
   refresh_frame_points();
   refresh_lines();
+  on_tool_frame_changed();
 }
 
 void StudioApp::show_prediction(std::shared_ptr<const ui::PredictedFrame> p, const std::string& label) {
@@ -252,6 +272,7 @@ void StudioApp::refresh_coordinate_images() {
       error_tex_.upload(ui::colorize(error_m_, 0.0f, images_state_.error_max_cm / 100.0f));
     }
   }
+  upload_augment_tiles();  // the lab's coordinate images use the same box
 }
 
 void StudioApp::refresh_frame_points() {
@@ -280,6 +301,7 @@ void StudioApp::refresh_lines() {
     ui::add_frustum(lines, snapshot_->world_from_cam, snapshot_->camera, depth, {60, 235, 90});
   if (prediction_ && prediction_->pose_found)
     ui::add_frustum(lines, prediction_->world_from_cam, prediction_->image_camera, depth, {255, 60, 60});
+  add_tool_lines(lines, depth);
   ui::add_axes(lines, std::max(0.1f, 0.08f * b.diagonal()));
   renderer_.set_lines(lines);
   view3d_.dirty = true;
@@ -354,6 +376,7 @@ void StudioApp::take_worker_results() {
         model_ = m->model;
         model_dir_ = m->dir;
         model_error_.clear();
+        ransac_dirty_ = true;
         requested_prediction_.reset();
         if (scene_ && requested_frame_ && !use_snapshot_prediction()) {
           predict_worker_.request({model_, scene_->dir(), SceneOptions{}, *requested_frame_, 1});
@@ -374,6 +397,7 @@ void StudioApp::take_worker_results() {
       }
     }
   }
+  take_tool_results();
   if (copy_job_.valid() && copy_job_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
     std::string m = copy_job_.get();
     notify(m, m.rfind("copy checkpoint:", 0) == 0);
@@ -461,7 +485,7 @@ bool StudioApp::compute_ready() const {
     for (const FrameId& id : filmstrip_ids_)
       if (!thumbnails_.count(id.name()) && thumb_worker_.busy()) return false;
     // The 3D view (when shown) has drawn all of its cloud for the current view.
-    if ((options_.panel == "all" || options_.panel == "3d") && (view3d_.dirty || !renderer_.complete())) return false;
+    if (view3d_shown() && (view3d_.dirty || !renderer_.complete())) return false;
   }
   if (!options_.model_dir.empty()) {
     if (!model_ && model_error_.empty()) return false;
@@ -475,7 +499,7 @@ bool StudioApp::compute_ready() const {
     if (history_.outcome.empty()) return false;
     if (snapshot_ && (snapshot_worker_.busy() || !prediction_ || prediction_->step != snapshot_->step)) return false;
   }
-  return true;
+  return tools_ready();
 }
 
 std::string StudioApp::waiting_for() const {
@@ -484,15 +508,19 @@ std::string StudioApp::waiting_for() const {
   if (requested_frame_ && (!frame_ || !(frame_->id == *requested_frame_))) w += " frame";
   if (!options_.model_dir.empty() && !model_) w += " model";
   if (session_ && session_->running()) w += " training";
+  w += tools_waiting_for();
   return w.empty() ? "nothing" : w;
 }
 
 void StudioApp::frame(const ui::FrameTiming& timing) {
   ++frames_;
   if (timing.frame_ms > 0) frame_ms_avg_ = frames_ < 3 ? timing.frame_ms : 0.9 * frame_ms_avg_ + 0.1 * timing.frame_ms;
+  last_dt_s_ = std::min(0.25, timing.interval_ms / 1000.0);
   const bool was_snapshot = use_snapshot_prediction();
   take_worker_results();
   drain_training();
+  drain_live();
+  update_tools();
   if (options_.train && !training_started_ && scene_ && history_.outcome.empty()) start_training();
   ready_ = compute_ready();  // before drawing: what is ready now is what this frame shows
   // Training ended with a model loaded: go back to the model's prediction of the browsed frame.
@@ -523,7 +551,12 @@ void StudioApp::draw_panels() {
   const bool always = options_.screenshot || single;
   const ImGuiWindowFlags flags =
       always ? ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse : 0;
-  auto show = [&](const char* name) { return !single || options_.panel == name; };
+  // --panel ransac|inspector|live: the tool with the image panels and the 3D view beside it.
+  const bool tool_view = options_.panel == "ransac" || options_.panel == "inspector" || options_.panel == "live";
+  const ui::ToolLayout tools = ui::tool_layout(full.x, full.y, full.w, full.h);
+  auto show = [&](const std::string& name) {
+    return !single || options_.panel == name || (tool_view && (name == "images" || name == "3d"));
+  };
 
   if (show("scene")) {
     ui::place_next_window(single ? full : layout.scene, always);
@@ -561,7 +594,7 @@ void StudioApp::draw_panels() {
   }
 
   if (show("images")) {
-    ui::place_next_window(single ? full : layout.images, always);
+    ui::place_next_window(single ? (tool_view ? tools.images : full) : layout.images, always);
     if (ImGui::Begin("Images", nullptr, flags)) {
       ui::ImagesView view;
       view.frame_name = requested_frame_ ? requested_frame_->name() : "";
@@ -604,7 +637,7 @@ void StudioApp::draw_panels() {
   }
 
   if (show("3d")) {
-    ui::place_next_window(single ? full : layout.view3d, always);
+    ui::place_next_window(single ? (tool_view ? tools.view3d : full) : layout.view3d, always);
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(4, 4));
     if (ImGui::Begin("3D view", nullptr, flags)) {
       ui::View3DInfo info;
@@ -620,41 +653,39 @@ void StudioApp::draw_panels() {
     ImGui::PopStyleVar();
   }
 
-  if (show("training")) {
-    ui::place_next_window(single ? full : layout.training, always);
-    if (ImGui::Begin("Training", nullptr, flags)) {
-      ui::TrainingView view;
-      view.has_scene = scene_.has_value();
-      view.running = session_ && session_->running();
-      view.paused = session_ && session_->state() == Job::State::kPaused;
-      view.history = &history_;
-      view.model_loading = model_worker_.busy();
-      if (model_) {
-        char buf[300];
-        std::snprintf(buf, sizeof buf, "model: %s (%s, %.2fM parameters, input %dx%d)", model_dir_.c_str(),
-                      model_->device().c_str(), model_->parameter_count() / 1e6, model_->config().input_width,
-                      model_->config().input_height);
-        view.model_status = buf;
-      } else {
-        view.model_status = view.model_loading     ? "loading model ..."
-                            : model_error_.empty() ? "no model loaded"
-                                                   : "model: " + model_error_;
+  // The tools: tabs of one window in the full layout, or one tool filling its place with --panel TOOL.
+  if (!single) {
+    ui::place_next_window(layout.training, always);
+    if (ImGui::Begin("Tools", nullptr, flags)) {
+      if (ImGui::BeginTabBar("##tools")) {
+        static const std::pair<const char*, const char*> kTabs[] = {{"training", "Training"},
+                                                                    {"augment", "Augmentation"},
+                                                                    {"ransac", "RANSAC"},
+                                                                    {"inspector", "Inspector"},
+                                                                    {"live", "Live"}};
+        for (const auto& [name, label] : kTabs) {
+          const ImGuiTabItemFlags tf = frames_ <= 1 && options_.tool == name ? ImGuiTabItemFlags_SetSelected : 0;
+          if (ImGui::BeginTabItem(label, nullptr, tf)) {
+            if (active_tool_ != name) {
+              active_tool_ = name;
+              refresh_lines();
+            }
+            draw_tool(name);
+            ImGui::EndTabItem();
+          }
+        }
+        ImGui::EndTabBar();
       }
-      if (snapshot_)
-        view.snapshot_note = "snapshot: step " + std::to_string(snapshot_->step) + ", " + snapshot_->frame.name();
-      view.notice = notice_;
-      ui::TrainingAction a = ui::draw_training_panel(view, training_state_);
-      if (a.start) start_training();
-      if (a.pause && session_) session_->pause();
-      if (a.resume && session_) session_->resume();
-      if (a.stop && session_) session_->stop();
-      if (a.load_model) {
-        model_worker_.request({*a.load_model, options_.device});
-        model_requested_ = true;
-      }
-      if (a.copy_checkpoint) copy_checkpoint(*a.copy_checkpoint);
-      if (a.show_snapshot_frame && snapshot_ && select_frame(summary_, browser_, snapshot_->frame)) on_frame_selected();
     }
+    ImGui::End();
+  } else if (ui::is_tool_name(options_.panel)) {
+    static const std::map<std::string, std::string> kTitles = {{"training", "Training"},
+                                                               {"augment", "Augmentation lab"},
+                                                               {"ransac", "RANSAC player"},
+                                                               {"inspector", "Failure inspector"},
+                                                               {"live", "Live localisation"}};
+    ui::place_next_window(tool_view ? tools.tool : full, always);
+    if (ImGui::Begin(kTitles.at(options_.panel).c_str(), nullptr, flags)) draw_tool(options_.panel);
     ImGui::End();
   }
 
@@ -682,6 +713,40 @@ void StudioApp::draw_panels() {
     status.message_is_error = notice_error_;
   }
   ui::draw_status_bar(status);
+}
+
+void StudioApp::draw_training_tool() {
+  ui::TrainingView view;
+  view.has_scene = scene_.has_value();
+  view.running = session_ && session_->running();
+  view.paused = session_ && session_->state() == Job::State::kPaused;
+  view.history = &history_;
+  view.model_loading = model_worker_.busy();
+  if (model_) {
+    char buf[300];
+    std::snprintf(buf, sizeof buf, "model: %s (%s, %.2fM parameters, input %dx%d)", model_dir_.c_str(),
+                  model_->device().c_str(), model_->parameter_count() / 1e6, model_->config().input_width,
+                  model_->config().input_height);
+    view.model_status = buf;
+  } else {
+    view.model_status = view.model_loading     ? "loading model ..."
+                        : model_error_.empty() ? "no model loaded"
+                                               : "model: " + model_error_;
+  }
+  if (snapshot_)
+    view.snapshot_note = "snapshot: step " + std::to_string(snapshot_->step) + ", " + snapshot_->frame.name();
+  view.notice = notice_;
+  ui::TrainingAction a = ui::draw_training_panel(view, training_state_);
+  if (a.start) start_training();
+  if (a.pause && session_) session_->pause();
+  if (a.resume && session_) session_->resume();
+  if (a.stop && session_) session_->stop();
+  if (a.load_model) {
+    model_worker_.request({*a.load_model, options_.device});
+    model_requested_ = true;
+  }
+  if (a.copy_checkpoint) copy_checkpoint(*a.copy_checkpoint);
+  if (a.show_snapshot_frame && snapshot_ && select_frame(summary_, browser_, snapshot_->frame)) on_frame_selected();
 }
 
 }  // namespace scr::studio
