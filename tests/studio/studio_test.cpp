@@ -3,8 +3,6 @@
 // appear, a bad path or a broken frame is a message; plus the GUI's plain-data parts without a window.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -17,55 +15,25 @@
 #include "core/json_io.h"
 #include "data/image_io.h"
 #include "data/scene.h"
+#include "eval/plots.h"
 #include "image_vis.h"
 #include "latest_worker.h"
 #include "line_set.h"
 #include "net/model.h"
 #include "orbit_camera.h"
 #include "recent_scenes.h"
+#include "reloc/relocalizer.h"
 #include "scene_geometry.h"
+#include "studio_test_util.h"
 
 namespace scr {
 namespace {
 
-bool have_xvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
-
-// Runs scr-studio under xvfb-run with `args` (config and cache in `home`); returns the exit status.
-int run_studio(const std::string& args, const fs::path& home, const fs::path& log) {
-  fs::path studio = test::build_dir() / "bin" / "scr-studio";
-  std::string cmd = "XDG_CONFIG_HOME=" + (home / "config").string() + " SCR_CACHE_DIR=" + (home / "cache").string() +
-                    " xvfb-run -a -s '-screen 0 1920x1080x24' " + studio.string() + " " + args + " > " + log.string() +
-                    " 2>&1";
-  int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-// Best normalised squared difference of `needle` anywhere in `hay` (0 = exact match).
-double best_match(const cv::Mat& hay, const cv::Mat& needle, cv::Point* where = nullptr) {
-  cv::Mat result;
-  cv::matchTemplate(hay, needle, result, cv::TM_SQDIFF_NORMED);
-  double min_v = 0;
-  cv::minMaxLoc(result, &min_v, nullptr, where);
-  return min_v;
-}
-
-// Pixels of `img` (in `roi`) whose colour is within `tol` of `rgb` in every channel.
-int count_color(const cv::Mat& img, const cv::Vec3b& rgb, int tol = 0, cv::Rect roi = {}) {
-  cv::Mat view = roi.area() > 0 ? img(roi) : img;
-  int n = 0;
-  for (int v = 0; v < view.rows; ++v)
-    for (int u = 0; u < view.cols; ++u) {
-      const cv::Vec3b& c = view.at<cv::Vec3b>(v, u);
-      if (std::abs(c[0] - rgb[0]) <= tol && std::abs(c[1] - rgb[1]) <= tol && std::abs(c[2] - rgb[2]) <= tol) ++n;
-    }
-  return n;
-}
-
-bool not_blank(const cv::Mat& img) {
-  cv::Scalar mean, stddev;
-  cv::meanStdDev(img, mean, stddev);
-  return stddev[0] + stddev[1] + stddev[2] > 10.0;
-}
+using studio_test::best_match;
+using studio_test::count_color;
+using studio_test::have_xvfb;
+using studio_test::not_blank;
+using studio_test::run_studio;
 
 const cv::Vec3b kStatusRed(255, 140, 102);  // ui/status_bar.cpp's message colour (1.0, 0.55, 0.4)
 
@@ -191,6 +159,47 @@ TEST(studio, training_curves_appear_and_the_model_predicts) {
   // Discrimination: the ground-truth image is not what the predicted tile holds.
   cv::Mat tile = img2(cv::Rect(at.x, at.y, magnified.cols, magnified.rows));
   EXPECT_GT(best_match(tile, ui::coords_to_rgb(f.coords, g.bounds)), match);
+
+  // Studio II with that model: the inspector's rows and the live localisation are the engine's evaluation
+  // (evaluate_model, as `scr eval`), worst frame first; Figure 4 comes with the network.
+  const fs::path figures = tmp.path() / "figures", state = tmp.path() / "model_tools.json";
+  ASSERT_EQ(run_studio("--scene " + dir.string() + " --model " + out.string() + " --device cpu --panel inspector " +
+                           "--evaluate --inspect-row 0 --export-figures " + figures.string() + " --live fast " +
+                           "--screenshot " + (tmp.path() / "model_tools.png").string() + " --state-json " +
+                           state.string() + " --size 1280x800",
+                       tmp.path(), tmp.path() / "log3.txt"),
+            0)
+      << read_file_text(tmp.path() / "log3.txt");
+  const Json j = load_json_file(state);
+  const EvaluationRun run = evaluate_model(s, model, EvaluationOptions{});
+  ASSERT_EQ(j["inspector"]["rows"].size(), run.frames.size());
+  auto bad = [](const FrameEvaluation& e) {
+    return e.success ? std::max(e.rotation_deg / 5.0, e.translation_m / 0.05) : INFINITY;
+  };
+  size_t worst = 0;
+  for (size_t i = 1; i < run.frames.size(); ++i)
+    if (bad(run.frames[i].pose) > bad(run.frames[worst].pose)) worst = i;
+  EXPECT_EQ(j["inspector"]["rows"][0]["frame"], run.frames[worst].pose.frame);
+  for (const Json& row : j["inspector"]["rows"])
+    for (const EvaluatedFrame& e : run.frames) {
+      if (row["frame"] == e.pose.frame && e.pose.success) {
+        EXPECT_NEAR(row["rotation_deg"].get<double>(), e.pose.rotation_deg, 1e-6) << e.pose.frame;
+      }
+    }
+  ASSERT_EQ(j["live"]["results"].size(), run.frames.size());
+  for (size_t i = 0; i < run.frames.size(); ++i) {
+    EXPECT_EQ(j["live"]["results"][i]["frame"], run.frames[i].pose.frame);
+    EXPECT_EQ(j["live"]["results"][i]["success"].get<bool>(), run.frames[i].pose.success);
+    if (run.frames[i].pose.success) {
+      EXPECT_NEAR(j["live"]["results"][i]["translation_m"].get<double>(), run.frames[i].pose.translation_m, 1e-6);
+    }
+  }
+  EXPECT_TRUE(j["inspector"]["has_coordinates"].get<bool>());
+  ASSERT_TRUE(fs::exists(figures / "figure4_coordinate_error.png"));
+  EXPECT_LT(studio_test::mean_abs_diff(
+                read_color_image(figures / "figure4_coordinate_error.png"),
+                plot_histogram(run.coordinate_errors_m, 0.5, 50, "scene coordinate error (m)", s.name())),
+            1.0);
 }
 
 TEST(studio, bad_path_and_broken_frame_are_messages_not_crashes) {

@@ -1,0 +1,62 @@
+// Helpers of the Studio's Xvfb tests: run scr-studio in screenshot mode, compare pictures, count colours.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/test_support.h"
+
+namespace scr::studio_test {
+
+inline bool have_xvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
+
+// Runs scr-studio under xvfb-run with `args` (config and cache in `home`); returns the exit status.
+inline int run_studio(const std::string& args, const fs::path& home, const fs::path& log) {
+  fs::path studio = test::build_dir() / "bin" / "scr-studio";
+  std::string cmd = "XDG_CONFIG_HOME=" + (home / "config").string() + " SCR_CACHE_DIR=" + (home / "cache").string() +
+                    " xvfb-run -a -s '-screen 0 1920x1080x24' " + studio.string() + " " + args + " > " + log.string() +
+                    " 2>&1";
+  int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// Best normalised squared difference of `needle` anywhere in `hay` (0 = exact match).
+inline double best_match(const cv::Mat& hay, const cv::Mat& needle, cv::Point* where = nullptr) {
+  cv::Mat result;
+  cv::matchTemplate(hay, needle, result, cv::TM_SQDIFF_NORMED);
+  double min_v = 0;
+  cv::minMaxLoc(result, &min_v, nullptr, where);
+  return min_v;
+}
+
+// Pixels of `img` (in `roi`) whose colour is within `tol` of `rgb` in every channel.
+inline int count_color(const cv::Mat& img, const cv::Vec3b& rgb, int tol = 0, cv::Rect roi = {}) {
+  cv::Mat view = roi.area() > 0 ? img(roi & cv::Rect(0, 0, img.cols, img.rows)) : img;
+  int n = 0;
+  for (int v = 0; v < view.rows; ++v)
+    for (int u = 0; u < view.cols; ++u) {
+      const cv::Vec3b& c = view.at<cv::Vec3b>(v, u);
+      if (std::abs(c[0] - rgb[0]) <= tol && std::abs(c[1] - rgb[1]) <= tol && std::abs(c[2] - rgb[2]) <= tol) ++n;
+    }
+  return n;
+}
+
+inline bool not_blank(const cv::Mat& img) {
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(img, mean, stddev);
+  return stddev[0] + stddev[1] + stddev[2] > 10.0;
+}
+
+// Mean absolute difference per channel between two images of one size (0 = identical).
+inline double mean_abs_diff(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d;
+  cv::absdiff(a, b, d);
+  cv::Scalar m = cv::mean(d);
+  return (m[0] + m[1] + m[2]) / 3.0;
+}
+
+}  // namespace scr::studio_test
