@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "data/image_io.h"
 #include "reloc/relocalizer.h"
 
 namespace scr::ui {
@@ -81,13 +82,6 @@ void LiveSession::seek(int position) {
 void LiveSession::body(Job& job) {
   const LiveRequest& r = request_;
   Scene native = Scene::open(r.scene_dir);
-  std::optional<Scene> at_input;
-  if (!r.source.oracle) {
-    SceneOptions o;
-    o.width = r.model->config().input_width;
-    o.height = r.model->config().input_height;
-    at_input = Scene::open(r.scene_dir, o);
-  }
   const OracleOptions oracle = oracle_options(r.source, r.solver, r.seed);
   if (r.source.oracle) oracle.check();
   const auto session_start = Clock::now();
@@ -146,14 +140,22 @@ void LiveSession::body(Job& job) {
         out.evaluation = evaluate_frame(out.id.name(), s.success, s.world_from_cam, f.world_from_cam, s.inlier_count,
                                         s.timings.total_ms, oracle.thresholds);
       } else {
-        Frame f = at_input->load(out.id);
+        // What a live camera gives: the colour image (resized to the network's input as Scene::load does, so
+        // the result is evaluate_model's) - no depth, no ground-truth coordinates; the pose file for the display.
+        cv::Mat color = read_color_image(native.paths(out.id).color), input;
+        const int w = r.model->config().input_width, h = r.model->config().input_height;
+        if (color.cols != w || color.rows != h)
+          cv::resize(color, input, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+        else
+          input = color;
+        const Rigid3 world_from_cam_gt = native.load_world_from_cam(out.id);
         out.load_ms = ms_since(t0);
-        out.color = small_copy(f.color);
-        LocalizeResult l = localize_image(*r.model, f.color, out.camera, r.solver, GridOptions{},
+        out.color = small_copy(input);
+        LocalizeResult l = localize_image(*r.model, input, out.camera, r.solver, GridOptions{},
                                           model_solver_seed(r.seed, out.split_index));
         out.network_ms = l.network_ms;
         out.solver_ms = l.solver.timings.total_ms;
-        out.evaluation = evaluate_frame(out.id.name(), l.solver.success, l.solver.world_from_cam, f.world_from_cam,
+        out.evaluation = evaluate_frame(out.id.name(), l.solver.success, l.solver.world_from_cam, world_from_cam_gt,
                                         l.solver.inlier_count, l.solver.timings.total_ms + l.network_ms);
       }
     } catch (const std::exception& e) {

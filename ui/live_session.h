@@ -1,5 +1,6 @@
-// Live localisation for the Studio: a worker (engine Job) plays one test sequence frame by frame - network +
-// solver per frame (or the oracle's ground truth with noise) - as fast as it can or at the capture rate (30 Hz,
+// Live localisation for the Studio: a worker (engine Job) plays one test sequence frame by frame - per frame the
+// colour image read and resized to the network's input, network + solver (or the oracle's ground truth with
+// noise, which needs the depth too) - as fast as it can or at the capture rate (30 Hz,
 // dropping the frames it cannot keep up with, as a live camera would), and hands each frame's result to the GUI
 // as plain data through a queue. Pause, resume, seek (scrub) and stop come from the GUI thread. A frame's
 // result is the one `scr eval` / `scr localize --oracle` computes for it (same loading, seeds, solver).

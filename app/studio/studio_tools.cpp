@@ -50,6 +50,11 @@ void StudioApp::init_tools() {
       options_.export_figures.empty() ? default_cache_dir() / "studio" / "figures" : options_.export_figures;
   std::snprintf(inspector_state_.export_dir, sizeof inspector_state_.export_dir, "%s", figures.c_str());
   live_state_.realtime = options_.live == "realtime";
+  if (options_.panel == "live") {
+    // The trajectories are the point of this view: the browsed frame's points start hidden (toggles above it).
+    view3d_.settings.show_ground_truth = false;
+    view3d_.settings.show_predicted = false;
+  }
   if (options_.aug_use) {
     training_state_.options.augmentation = aug_state_.options;
     training_state_.options.augment = true;

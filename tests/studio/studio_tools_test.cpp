@@ -490,6 +490,26 @@ TEST(studio, live_session_gives_the_oracles_results_and_seeks) {
   EXPECT_EQ(st.frames, 4);
   EXPECT_GT(st.fps, 0.0);
   EXPECT_GT(st.pipeline_fps, 0.0);
+  // Real time: every position from the start is either localised or dropped (late), once, in order.
+  ui::LiveRequest rt = r;
+  rt.realtime = true;
+  rt.capture_hz = 400;  // faster than the pipeline on any machine here: some frames are dropped
+  rt.start = 0;
+  ui::LiveSession paced(rt);
+  paced.start();
+  std::vector<int> seen;
+  for (int spin = 0; spin < 3000; ++spin) {
+    while (auto f = paced.poll()) seen.push_back(f->position);
+    if (!paced.running()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  while (auto f = paced.poll()) seen.push_back(f->position);
+  EXPECT_TRUE(paced.finished()) << paced.error();
+  ASSERT_FALSE(seen.empty());
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_EQ(std::adjacent_find(seen.begin(), seen.end()), seen.end());  // no frame twice
+  EXPECT_EQ(static_cast<int>(seen.size()) + paced.dropped(), 6);
+  EXPECT_EQ(seen.back(), 5);  // the last frame is always localised
   // No model and the model source: a message, not a crash.
   ui::LiveRequest bad = r;
   bad.source.oracle = false;
