@@ -87,8 +87,7 @@ class StudioApp {
   std::string waiting_for() const;
   // Something moves without input (the 3D view refining, frames playing): keep the full frame rate.
   bool animating() const {
-    return !renderer_.complete() || browser_.playing || ransac_state_.playing || (live_ && live_->running()) ||
-           eval_worker_.busy();
+    return !renderer_.complete() || browser_.playing || ransac_state_.playing || (live_ && live_->running());
   }
 
   // For the bench.
