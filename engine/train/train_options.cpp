@@ -14,11 +14,13 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     return o;  // the struct's defaults are the paper's
   }
   if (name == "cpu") {
-    // Measured on a 2-core laptop-class CPU (docs/training.md): the paper's network at half width with
+    // Measured on a 2-core laptop-class CPU (docs/training.md): the paper's network at quarter width with
     // BatchNorm, at 64x48 (the solver still gets 40 x 40 correspondences in original pixel units), many
-    // small images per step rather than few large ones, a short warm-up and a cosine decay from a high rate.
+    // small images per step rather than few large ones, a short warm-up and a cosine decay from a high rate,
+    // one LibTorch thread (at this size a second one costs more in synchronisation than it gains) and one
+    // loader thread. About 14 minutes on one core.
     o.preset = "cpu";
-    o.width = 0.5;
+    o.width = 0.25;
     o.batch_norm = true;
     o.input_width = 64;
     o.input_height = 48;
@@ -26,9 +28,12 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     o.schedule = "cosine";
     o.warmup_steps = 100;
     o.batch_size = 32;
-    o.max_steps = 3000;
-    o.validate_every = 250;
-    o.checkpoint_every = 250;
+    o.max_steps = 7500;
+    o.workers = 1;
+    o.torch_threads = 1;
+    o.validate_every = 500;
+    o.validation_frames = 40;
+    o.checkpoint_every = 500;
     return o;
   }
   throw Error("preset '" + name + "': expected 'paper' or 'cpu'");
