@@ -3,9 +3,11 @@ if(CHECK STREQUAL "gui")
   file(GLOB_RECURSE files ${ROOT}/engine/*.h ${ROOT}/engine/*.cpp)
   set(pattern "#[ \t]*include[ \t]*[<\"](imgui|GLFW/|GL/|glad|imgui_impl)")
 elseif(CHECK STREQUAL "torch")
-  file(GLOB_RECURSE files ${ROOT}/engine/*.h ${ROOT}/engine/*.cpp ${ROOT}/ui/*.h ${ROOT}/ui/*.cpp)
+  # Torch itself, or the two net/ headers that include it, anywhere but engine/net and engine/train.
+  file(GLOB_RECURSE files ${ROOT}/engine/*.h ${ROOT}/engine/*.cpp ${ROOT}/ui/*.h ${ROOT}/ui/*.cpp ${ROOT}/app/*.h
+       ${ROOT}/app/*.cpp)
   list(FILTER files EXCLUDE REGEX "/engine/(net|train)/")
-  set(pattern "#[ \t]*include[ \t]*[<\"](torch/|ATen/|c10/)")
+  set(pattern "#[ \t]*include[ \t]*[<\"](torch/|ATen/|c10/|net/coord_net\\.h|net/model_impl\\.h)")
 elseif(CHECK STREQUAL "imgcodecs")
   file(GLOB_RECURSE files ${ROOT}/engine/*.h ${ROOT}/engine/*.cpp)
   set(pattern "#[ \t]*include[ \t]*[<\"]opencv2/(imgcodecs|highgui|opencv\\.hpp)")
