@@ -29,7 +29,8 @@ std::vector<FrameEvaluation> OracleRun::evaluations() const {
 
 std::vector<PoseEstimate> OracleRun::estimates() const {
   std::vector<PoseEstimate> out;
-  for (const OracleFrame& f : frames) out.push_back(f.estimate);
+  for (const OracleFrame& f : frames)
+    if (f.evaluation.success) out.push_back(f.estimate);
   return out;
 }
 

@@ -33,7 +33,7 @@ struct OracleOptions {
 
 struct OracleFrame {
   FrameEvaluation evaluation;
-  PoseEstimate estimate;  // image name and cam_from_world (identity on failure)
+  PoseEstimate estimate;  // image name and cam_from_world (identity on failure; estimates() leaves it out)
   SolverStatus status = SolverStatus::kOk;
   std::string reason;
   int correspondences = 0;  // valid sampled correspondences
@@ -48,6 +48,8 @@ struct OracleRun {
   ErrorHistograms histograms;
 
   std::vector<FrameEvaluation> evaluations() const;
+  // The solved frames' poses (a frame without a pose has no line in poses.txt, as in `scr eval`; the
+  // pseudo-ground-truth evaluation counts a missing image as a failure).
   std::vector<PoseEstimate> estimates() const;
 };
 

@@ -97,6 +97,12 @@ TEST(eval, oracle_localises_synthetic_scene) {
   for (const char* f : {"frames.csv", "summary.txt", "summary.json", "poses.txt"})
     EXPECT_TRUE(fs::exists(out.path() / f)) << f;
   EXPECT_EQ(read_pose_estimates(out.path() / "poses.txt").size(), 6u);
+  // A frame the solver gave no pose is left out of the estimates (not written as an identity pose).
+  OracleRun one_failed = run;
+  one_failed.frames[2].evaluation.success = false;
+  std::vector<PoseEstimate> est = one_failed.estimates();
+  ASSERT_EQ(est.size(), 5u);
+  for (const PoseEstimate& e : est) EXPECT_NE(e.image, run.frames[2].estimate.image);
 }
 
 OracleRun run_redkitchen(const fs::path& data, double outliers, int width = 0, int height = 0) {
