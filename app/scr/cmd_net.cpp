@@ -185,8 +185,8 @@ int cmd_eval(int argc, char** argv) {
     std::vector<PoseEstimate> est;
     for (const auto& f : run.frames) {
       if (!f.pose.success) continue;
-      std::string image = f.pose.frame + scene.paths(FrameId::parse(f.pose.frame)).color.string().substr(
-                                             scene.paths(FrameId::parse(f.pose.frame)).color.string().rfind(".color."));
+      const FrameId id = FrameId::parse(f.pose.frame);
+      const std::string image = id.sequence + "/" + scene.paths(id).color.filename().string();  // as the oracle's
       est.push_back(PoseEstimate{image, f.pose.world_from_cam_est.inverse()});
     }
     write_pose_estimates(out / "poses.txt", est);
@@ -258,11 +258,7 @@ int localize_with_model(const Args& args) {
   for (size_t i = 0; i < args.positionals().size(); ++i) {
     const std::string& path = args.positionals()[i];
     cv::Mat color = read_color_image(path);
-    PinholeCamera cam = camera;
-    if (color.cols != cam.width || color.rows != cam.height) {
-      // Intrinsics are for cam.width x cam.height; scale them to this image.
-      cam = camera.scaled_to(color.cols, color.rows);
-    }
+    const PinholeCamera cam = camera.scaled_to(color.cols, color.rows);  // the same camera at its own size
     LocalizeResult r = localize_image(model, color, cam, so, GridOptions{}, Rng::derive(args.get_u64("seed"), i));
     if (!r.solver.success) {
       std::fprintf(stderr, "%s: no pose (%s)\n", path.c_str(), r.solver.reason.c_str());

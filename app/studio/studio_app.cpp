@@ -318,8 +318,7 @@ void StudioApp::take_worker_results() {
       geometry_ = g;
       renderer_.set_points(ui::PointSlot::kCloud, g->xyz, g->rgb);
       if (!g->error.empty()) notify("point cloud: " + g->error, true);
-      if (first || !geometry_->complete) view3d_.reset_requested = true;
-      view3d_.reset_requested = true;
+      if (first || !geometry_->complete) view3d_.reset_requested = true;  // keep the user's orbit afterwards
       refresh_coordinate_images();
       refresh_frame_points();
       refresh_lines();

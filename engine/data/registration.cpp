@@ -15,9 +15,10 @@ Rigid3 color_world_from_cam(const Rigid3& world_from_file_cam, const SceneConfig
 namespace {
 
 // The depth points projected into `camera`, rounded to the nearest pixel; where several land on one pixel
-// the nearest (smallest z) wins. zbuf: CV_32FC1 (+inf where nothing landed); points: CV_32FC3 p_cam.
+// the nearest (smallest z) wins. zbuf: CV_32FC1 (+inf where nothing landed); points (if not null): CV_32FC3
+// p_cam of the winners.
 void splat_depth(const cv::Mat& depth, const PinholeCamera& src, const Rigid3& cam_from_src, float unit,
-                 const PinholeCamera& camera, cv::Mat& zbuf, cv::Mat& points) {
+                 const PinholeCamera& camera, cv::Mat& zbuf, cv::Mat* points) {
   const Eigen::Matrix3f r = cam_from_src.rotation.cast<float>();
   const Eigen::Vector3f t = cam_from_src.translation.cast<float>();
   const float inv_fx = static_cast<float>(1.0 / src.fx), inv_fy = static_cast<float>(1.0 / src.fy);
@@ -27,7 +28,7 @@ void splat_depth(const cv::Mat& depth, const PinholeCamera& src, const Rigid3& c
   const int ow = camera.width, oh = camera.height;
   zbuf.create(oh, ow, CV_32FC1);
   zbuf.setTo(cv::Scalar(std::numeric_limits<float>::infinity()));
-  points.create(oh, ow, CV_32FC3);
+  if (points) points->create(oh, ow, CV_32FC3);
   for (int v = 0; v < depth.rows; ++v) {
     const uint16_t* drow = depth.ptr<uint16_t>(v);
     const float y_n = (v - scy) * inv_fy;
@@ -44,7 +45,7 @@ void splat_depth(const cv::Mat& depth, const PinholeCamera& src, const Rigid3& c
       float& zb = zbuf.at<float>(iv, iu);
       if (p.z() < zb) {
         zb = p.z();
-        points.at<cv::Vec3f>(iv, iu) = cv::Vec3f(p.x(), p.y(), p.z());
+        if (points) points->at<cv::Vec3f>(iv, iu) = cv::Vec3f(p.x(), p.y(), p.z());
       }
     }
   }
@@ -70,9 +71,10 @@ CoordinateImage compute_scene_coordinates(const cv::Mat& depth, const Rigid3& wo
                            out_camera.fy == frame_camera.fy && out_camera.cx == frame_camera.cx &&
                            out_camera.cy == frame_camera.cy;
 
-  // Camera-frame points in the frame camera at full resolution: the depth points' z-buffer.
+  // The depth points' z-buffer in the frame camera at full resolution (with the points where they are the
+  // result; at another resolution only their depths are used).
   cv::Mat zbuf, points;
-  splat_depth(depth, src, color_from_src, unit, frame_camera, zbuf, points);
+  splat_depth(depth, src, color_from_src, unit, frame_camera, zbuf, same_camera ? &points : nullptr);
 
   CoordinateImage out;
   out.coords.create(oh, ow, CV_32FC3);

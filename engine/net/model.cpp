@@ -1,9 +1,9 @@
 #include "net/model.h"
 
 #include <malloc.h>
-#include <unistd.h>
 
 #include <mutex>
+#include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
@@ -172,20 +172,18 @@ void Model::save(const fs::path& dir, const Json& extra) const {
   fs::create_directories(dir, ec);
   if (ec) fail(dir.string(), "cannot create model folder (" + ec.message() + ")");
   fs::path weights = dir / "weights.pt";
-  fs::path tmp = weights;
-  tmp += ".tmp-" + std::to_string(::getpid());
+  std::ostringstream bytes;
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     torch::serialize::OutputArchive archive;
     impl_->net->save(archive);
     try {
-      archive.save_to(tmp.string());
+      archive.save_to(bytes);
     } catch (const c10::Error& e) {
-      fail(tmp.string(), std::string("cannot write weights: ") + e.what_without_backtrace());
+      fail(weights.string(), std::string("cannot serialise weights: ") + e.what_without_backtrace());
     }
   }
-  fs::rename(tmp, weights, ec);
-  if (ec) fail(weights.string(), "cannot move weights into place (" + ec.message() + ")");
+  write_file_atomic(weights, bytes.str());  // temporary file + rename, unique per call
   Json j = extra;
   j["model"] = impl_->config.to_json();
   j["format"] = "scr-model-1";

@@ -1,5 +1,4 @@
 // The training loop behind TrainingSession (engine/train/training_session.h).
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -7,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <numeric>
+#include <sstream>
 #include <thread>
 
 #include "core/error.h"
@@ -209,6 +209,7 @@ void TrainingSession::run(Job& job) {
 
   // Model: fresh, or from the checkpoint.
   const fs::path checkpoint = out / "checkpoint.pt", state_file = out / "train_state.json";
+  const Json options_json = o.to_json();
   Model model;
   int64_t step = 0;
   std::unique_ptr<torch::optim::Adam> adam;
@@ -221,9 +222,9 @@ void TrainingSession::run(Job& job) {
     Json state = load_json_file(state_file);
     Json saved = state.value("options", Json::object());
     for (const char* k : {"width", "batch_norm", "input_width", "input_height", "batch_size"}) {
-      if (saved.contains(k) && saved[k] != o.to_json()[k])
+      if (saved.contains(k) && saved[k] != options_json[k])
         fail(state_file.string(), std::string("checkpoint was made with ") + k + " = " + saved[k].dump() +
-                                      ", the options say " + o.to_json()[k].dump() + " (mismatched checkpoint)");
+                                      ", the options say " + options_json[k].dump() + " (mismatched checkpoint)");
     }
     model = Model::load(out, o.device);
     make_adam(model);
@@ -252,14 +253,13 @@ void TrainingSession::run(Job& job) {
           std::to_string(model.parameter_count() * 4 / (1024 * 1024)) + " MB), " + std::to_string(frames.size()) +
           " frames, " + std::to_string(total) + " steps");
 
-  Json extra = {{"train", o.to_json()}, {"scene", scene.dir().string()}};
+  Json extra = {{"train", options_json}, {"scene", scene.dir().string()}};
   auto save_checkpoint = [&]() {
     model.save(out, extra);
-    fs::path tmp = checkpoint;
-    tmp += ".tmp-" + std::to_string(::getpid());
-    torch::save(*adam, tmp.string());
-    fs::rename(tmp, checkpoint);
-    Json state = {{"step", step}, {"total_steps", total}, {"options", o.to_json()}};
+    std::ostringstream bytes;
+    torch::save(*adam, bytes);
+    write_file_atomic(checkpoint, bytes.str());  // temporary file + rename, unique per call
+    Json state = {{"step", step}, {"total_steps", total}, {"options", options_json}};
     save_json_file(state_file, state);
     TrainEvent ev;
     ev.kind = TrainEvent::Kind::kCheckpoint;
