@@ -263,12 +263,16 @@ void StudioApp::refresh_coordinate_images() {
   const ui::Bounds3 bounds = coordinate_bounds();
   if (frame_ && frame_->frame) gt_tex_.upload(ui::coords_to_rgb(frame_->frame->coords, bounds));
   error_m_ = cv::Mat();
+  prediction_truth_ = cv::Mat();
+  median_error_m_ = 0;
   if (prediction_ && !prediction_->coords.empty()) {
     pred_tex_.upload(ui::coords_to_rgb(prediction_->coords, bounds));
-    cv::Mat truth = prediction_->ground_truth;
-    if (truth.empty() && frame_ && frame_->frame && frame_->id == prediction_->id) truth = frame_->frame->coords;
-    if (!truth.empty()) {
-      error_m_ = ui::coordinate_error_m(prediction_->coords, truth);
+    prediction_truth_ = prediction_->ground_truth;
+    if (prediction_truth_.empty() && frame_ && frame_->frame && frame_->id == prediction_->id)
+      cv::resize(frame_->frame->coords, prediction_truth_, prediction_->coords.size(), 0, 0, cv::INTER_NEAREST);
+    if (!prediction_truth_.empty()) {
+      error_m_ = ui::coordinate_error_m(prediction_->coords, prediction_truth_);
+      median_error_m_ = ui::finite_median(error_m_);
       error_tex_.upload(ui::colorize(error_m_, 0.0f, images_state_.error_max_cm / 100.0f));
     }
   }
@@ -617,13 +621,11 @@ void StudioApp::draw_panels() {
       if (prediction_ && !prediction_->coords.empty()) {
         view.prediction_label = prediction_label_;
         view.predicted = prediction_->coords;
-        view.prediction_truth = prediction_->ground_truth;
-        if (view.prediction_truth.empty() && frame_ && frame_->frame && frame_->id == prediction_->id)
-          cv::resize(frame_->frame->coords, view.prediction_truth, prediction_->coords.size(), 0, 0, cv::INTER_NEAREST);
+        view.prediction_truth = prediction_truth_;  // computed with the error image, not every frame
         view.error_m = error_m_;
         view.predicted_tex = &pred_tex_;
         view.error_tex = error_m_.empty() ? nullptr : &error_tex_;
-        view.median_error_m = error_m_.empty() ? 0 : ui::finite_median(error_m_);
+        view.median_error_m = median_error_m_;
       }
       view.prediction_hint =
           model_requested_ && !model_ && model_error_.empty()

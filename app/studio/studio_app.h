@@ -174,7 +174,9 @@ class StudioApp {
   std::string prediction_label_;
   bool prediction_from_snapshot_ = false;
   std::optional<FrameId> requested_prediction_;
-  cv::Mat error_m_;
+  cv::Mat error_m_;           // per-pixel coordinate error of the prediction shown, metres
+  cv::Mat prediction_truth_;  // the ground truth at the prediction's size (what error_m_ compares against)
+  double median_error_m_ = 0;
   ui::GlTexture color_tex_, depth_tex_, gt_tex_, pred_tex_, error_tex_;
   float depth_lo_ = 0, depth_hi_ = 1;
   ui::ImagesPanelState images_state_;
