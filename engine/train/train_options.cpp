@@ -60,6 +60,8 @@ void TrainOptions::check() const {
   check_range("workers", workers, 1, 256);
   check_range("prefetch", prefetch, 1, 1024);
   check_range("torch_threads", torch_threads, 0, 1024);
+  check_range("replicas", replicas, 1, 64);
+  check_that(replicas <= batch_size, "replicas", "must not exceed batch_size (each replica needs a share)");
   check_range("log_every", log_every, 1, 100000000);
   check_range("validate_every", validate_every, 0, 100000000);
   check_range("validation_frames", validation_frames, 1, 100000);
@@ -78,7 +80,8 @@ Json TrainOptions::to_json() const {
           {"epochs", epochs},           {"max_steps", max_steps},
           {"augment", augment},         {"augmentation", augmentation.to_json()},
           {"workers", workers},         {"prefetch", prefetch},
-          {"torch_threads", torch_threads}, {"log_every", log_every},
+          {"torch_threads", torch_threads}, {"replicas", replicas},
+          {"log_every", log_every},
           {"validate_every", validate_every}, {"validation_frames", validation_frames},
           {"checkpoint_every", checkpoint_every}, {"seed", seed},
           {"device", device}};
@@ -111,6 +114,7 @@ void TrainOptions::merge_json(const Json& j, const std::string& where) {
   json_get(j, "workers", workers, where);
   json_get(j, "prefetch", prefetch, where);
   json_get(j, "torch_threads", torch_threads, where);
+  json_get(j, "replicas", replicas, where);
   json_get(j, "log_every", log_every, where);
   json_get(j, "validate_every", validate_every, where);
   json_get(j, "validation_frames", validation_frames, where);

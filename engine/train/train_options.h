@@ -39,6 +39,9 @@ struct TrainOptions {
   int workers = 2;                  // data-loading / augmentation threads
   int prefetch = 4;                 // batches prepared ahead of the optimiser
   int torch_threads = 0;            // LibTorch intra-op threads; 0 = its default
+  int replicas = 1;                 // data parallel on the CPU: this many copies of the network, each on its
+                                    // own thread with its share of the batch, gradients summed into one
+                                    // Adam step (1 = none; BatchNorm statistics are per share)
   // Monitoring and safety.
   int log_every = 20;               // steps between metrics-log lines
   int validate_every = 500;         // steps between validations (also one at the end); 0 = only at the end

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <exception>
 #include <fstream>
 #include <map>
 #include <numeric>
@@ -295,6 +296,71 @@ void TrainingSession::run(Job& job) {
     publish(s);
   };
 
+  // Data parallel on the CPU (o.replicas > 1): copies of the network, each run on its own thread with its
+  // share of the batch. Their gradients are summed into the model's, one Adam step updates the model, and
+  // the copies take its weights again. One LibTorch thread per replica scales where intra-op threads do not
+  // (docs/training.md). BatchNorm normalises each share by its own statistics; the model's running
+  // statistics (used at test time) are those of the first share.
+  std::vector<net::CoordNet> copies;
+  for (int r = 1; r < o.replicas; ++r) {
+    net::CoordNet c(impl.config.width, impl.config.batch_norm);
+    c->to(impl.device);
+    c->train();
+    copies.push_back(c);
+  }
+  auto sync_copies = [&]() {
+    torch::NoGradGuard no_grad;
+    const auto params = impl.net->parameters();
+    const auto buffers = impl.net->buffers();
+    for (auto& c : copies) {
+      auto cp = c->parameters();
+      auto cb = c->buffers();
+      for (size_t i = 0; i < params.size(); ++i) cp[i].copy_(params[i]);
+      for (size_t i = 0; i < buffers.size(); ++i) cb[i].copy_(buffers[i]);
+    }
+  };
+  sync_copies();
+  // Forward and backward of the whole batch; the gradient is that of the mean over all valid pixels.
+  auto forward_backward = [&](const torch::Tensor& x, const torch::Tensor& target, const torch::Tensor& mask) {
+    if (copies.empty()) {
+      torch::Tensor loss = net::masked_euclidean_loss(impl.net->forward(x), target, mask);
+      loss.backward();
+      return loss.item<double>();
+    }
+    const int64_t n = static_cast<int64_t>(copies.size()) + 1;
+    const auto xs = x.chunk(n, 0), ts = target.chunk(n, 0), ms = mask.chunk(n, 0);
+    const double valid_total = std::max(1.0, mask.sum().item<double>());
+    std::vector<double> parts(xs.size(), 0.0);
+    std::vector<std::exception_ptr> errors(xs.size());
+    auto run_share = [&](size_t i) {
+      try {
+        net::CoordNet& m = i == 0 ? impl.net : copies[i - 1];
+        for (auto& p : m->parameters()) p.mutable_grad() = torch::Tensor();
+        // masked_euclidean_loss is the mean over the share's valid pixels: weigh it by the share's part.
+        const double w = std::max(1.0, ms[i].sum().item<double>()) / valid_total;
+        torch::Tensor loss = net::masked_euclidean_loss(m->forward(xs[i]), ts[i], ms[i]) * w;
+        loss.backward();
+        parts[i] = loss.item<double>();
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    };
+    std::vector<std::thread> threads;
+    for (size_t i = 1; i < xs.size(); ++i) threads.emplace_back(run_share, i);
+    run_share(0);
+    for (auto& t : threads) t.join();
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    torch::NoGradGuard no_grad;
+    auto params = impl.net->parameters();
+    for (size_t k = 1; k < xs.size(); ++k) {
+      auto cp = copies[k - 1]->parameters();
+      for (size_t i = 0; i < params.size(); ++i)
+        if (cp[i].grad().defined()) params[i].mutable_grad().add_(cp[i].grad());
+    }
+    return std::accumulate(parts.begin(), parts.end(), 0.0);
+  };
+
   BatchLoader loader(frames, o, step);
   const int64_t first_step = step;
   auto t0 = Clock::now();
@@ -317,10 +383,9 @@ void TrainingSession::run(Job& job) {
     {
       std::lock_guard<std::mutex> lock(impl.mutex);
       adam->zero_grad();
-      torch::Tensor loss = net::masked_euclidean_loss(impl.net->forward(x), target, mask);
-      loss.backward();
+      loss_value = forward_backward(x, target, mask);
       adam->step();
-      loss_value = loss.item<double>();
+      sync_copies();
     }
     if (!std::isfinite(loss_value)) fail(out.string(), "training diverged (loss is " + std::to_string(loss_value) + ") at step " + std::to_string(step));
     ++step;

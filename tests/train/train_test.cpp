@@ -173,6 +173,49 @@ TEST(train, checkpoint_resume_continues_at_the_same_step) {
   EXPECT_EQ(load_json_file(req.out_dir / "train_state.json")["step"], 40);
 }
 
+// Data parallel (replicas): without BatchNorm, two replicas with half the batch each take the same steps as
+// one network with the whole batch (the gradients are summed, weighted by each share's valid pixels), up to
+// float rounding. The trained model must also have moved well away from its initialisation, so the
+// comparison is not between two untrained networks.
+TEST(train, replicas_take_the_same_steps_as_one_network) {
+  test::TempDir dir;
+  fs::path scene = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  auto train = [&](int replicas, int steps, const std::string& name) {
+    TrainRequest req;
+    req.scene_dir = scene;
+    req.options = tiny_options();
+    req.options.batch_norm = false;
+    req.options.width = 0.25;
+    req.options.batch_size = 6;
+    req.options.max_steps = steps;
+    req.options.warmup_steps = 0;
+    req.options.replicas = replicas;
+    req.options.torch_threads = 1;
+    req.out_dir = dir.path() / name;
+    TrainingSession s(req);
+    auto events = run_session(s);
+    EXPECT_EQ(events.back().kind, TrainEvent::Kind::kFinished) << events.back().message;
+    return Model::load(req.out_dir, "cpu");
+  };
+  Model init = train(1, 1, "init");  // one step: close to the initialisation
+  Model one = train(1, 6, "one");
+  Model two = train(2, 6, "two");
+  SceneOptions so;
+  so.width = 64;
+  so.height = 48;
+  Frame f = Scene::open(scene, so).load(Scene::open(scene, so).frames(Split::kTrain)[0]);
+  cv::Mat p0 = init.predict(f.color), p1 = one.predict(f.color), p2 = two.predict(f.color);
+  double moved = cv::norm(p1, p0, cv::NORM_INF), differ = cv::norm(p2, p1, cv::NORM_INF);
+  std::printf("replicas: training moved the prediction by up to %.4f m; 2 replicas vs 1 differ by up to %.2e m\n",
+              moved, differ);
+  EXPECT_GT(moved, 0.01);
+  EXPECT_LT(differ, 1e-3 * moved);
+  // More replicas than images in a batch is an options error.
+  TrainOptions bad = tiny_options();
+  bad.replicas = bad.batch_size + 1;
+  EXPECT_THROW(bad.check(), Error);
+}
+
 TEST(train, stop_writes_a_checkpoint) {
   test::TempDir dir;
   TrainRequest req;
