@@ -5,6 +5,7 @@
 #include <mutex>
 #include <sstream>
 
+#include <ATen/Parallel.h>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
@@ -59,9 +60,14 @@ std::string resolve_device(const std::string& name) {
 namespace net {
 
 void configure_cpu_runtime() {
+  // The floating-point control register is per thread: every thread that runs the network sets it, and
+  // so do LibTorch's intra-op threads (one task per thread of the pool; each thread runs one of them).
+  at::globalContext().setFlushDenormal(true);
+  const int pool = at::get_num_threads();
+  if (pool > 1 && !at::in_parallel_region())
+    at::parallel_for(0, pool, 1, [](int64_t, int64_t) { at::globalContext().setFlushDenormal(true); });
   static std::once_flag once;
   std::call_once(once, [] {
-    at::globalContext().setFlushDenormal(true);
     // 32 MB is glibc's largest mmap threshold on 64-bit; trimming only above 1 GB of free heap.
     ::mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
     ::mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
@@ -191,6 +197,7 @@ void Model::save(const fs::path& dir, const Json& extra) const {
 }
 
 cv::Mat Model::predict(const cv::Mat& color) const {
+  net::configure_cpu_runtime();  // on the caller's thread (GUI, worker, evaluation)
   const ModelConfig& c = impl_->config;
   cv::Mat input = color;
   if (color.cols != c.input_width || color.rows != c.input_height)

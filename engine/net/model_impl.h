@@ -18,8 +18,9 @@ struct Model::Impl {
 
 namespace net {
 
-// Process-wide CPU settings for training and inference, idempotent: flush denormal floats to zero (tiny
-// gradients and Adam moments made steps several times slower), and keep freed memory in glibc's heap
+// CPU settings for training and inference, idempotent; call it on every thread that runs the network.
+// Per thread: flush denormal floats to zero (tiny gradients and Adam moments made steps several times
+// slower; the control register is the calling thread's). Once per process: keep freed memory in glibc's heap
 // (by default it hands the tensors' buffers back to the kernel and page-faults them in again every step:
 // a profile of the cpu preset showed 12 % of its time in page faults; docs/training.md has the speed-up).
 void configure_cpu_runtime();
