@@ -56,6 +56,8 @@ bool edit_options(TrainOptions& o) {
   changed |= ImGui::InputInt("workers", &o.workers);
   ImGui::SameLine();
   changed |= ImGui::InputInt("torch threads", &o.torch_threads);
+  ImGui::SameLine();
+  changed |= ImGui::InputInt("replicas", &o.replicas);
   changed |= ImGui::Checkbox("augment", &o.augment);
   ImGui::SameLine();
   int device = o.device == "cpu" ? 1 : o.device == "cuda" ? 2 : 0;

@@ -42,6 +42,7 @@ int cmd_train(int argc, char** argv) {
       .option("batch-norm", "0|1", "BatchNorm after each layer (not in the paper)")
       .option("workers", "N", "data / augmentation threads")
       .option("threads", "N", "LibTorch intra-op threads (0 = default)")
+      .option("replicas", "N", "CPU data parallel: network copies, one thread each, sharing the batch (1 = none)")
       .option("validate-every", "N", "steps between validations")
       .option("seed", "N", "seed for initialisation, frame order and augmentation");
   add_scene_options(args, false);
@@ -72,6 +73,7 @@ int cmd_train(int argc, char** argv) {
   if (args.has("input")) std::tie(o.input_width, o.input_height) = args.get_size("input");
   if (args.has("workers")) o.workers = args.get_int("workers");
   if (args.has("threads")) o.torch_threads = args.get_int("threads");
+  if (args.has("replicas")) o.replicas = args.get_int("replicas");
   if (args.has("validate-every")) o.validate_every = args.get_int("validate-every");
   if (args.has("seed")) o.seed = args.get_u64("seed");
   o.check();

@@ -14,13 +14,14 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     return o;  // the struct's defaults are the paper's
   }
   if (name == "cpu") {
-    // Measured on a 2-core laptop-class CPU (docs/training.md): the paper's network at quarter width with
+    // Measured on a 2-core laptop-class CPU (docs/training.md): the paper's network at half width with
     // BatchNorm, at 64x48 (the solver still gets 40 x 40 correspondences in original pixel units), many
     // small images per step rather than few large ones, a short warm-up and a cosine decay from a high rate,
-    // one LibTorch thread (at this size a second one costs more in synchronisation than it gains) and one
-    // loader thread. About 14 minutes on one core.
+    // two replicas of one LibTorch thread each (data parallel: intra-op threads do not scale at this size),
+    // one loader thread, and augmentation ranges narrower than the paper's (they fit faster and still cover
+    // the viewpoint changes of the test paths). About 14 minutes on the two cores.
     o.preset = "cpu";
-    o.width = 0.25;
+    o.width = 0.5;
     o.batch_norm = true;
     o.input_width = 64;
     o.input_height = 48;
@@ -28,9 +29,17 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     o.schedule = "cosine";
     o.warmup_steps = 100;
     o.batch_size = 32;
-    o.max_steps = 7500;
+    o.max_steps = 5200;
+    o.augmentation.translation_x_max = 0.1;
+    o.augmentation.translation_y_max = 0.1;
+    o.augmentation.rotation_max_deg = 10.0;
+    o.augmentation.scale_min = 0.8;
+    o.augmentation.scale_max = 1.25;
+    o.augmentation.angle_max_deg = 20.0;
+    o.augmentation.translation_max_m = 0.3;
     o.workers = 1;
     o.torch_threads = 1;
+    o.replicas = 2;
     o.validate_every = 500;
     o.validation_frames = 40;
     o.checkpoint_every = 500;

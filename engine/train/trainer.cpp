@@ -177,8 +177,8 @@ void TrainingSession::publish(std::shared_ptr<const TrainSnapshot> s) {
 void TrainingSession::run(Job& job) {
   const TrainOptions& o = request_.options;
   const fs::path& out = request_.out_dir;
-  net::configure_cpu_runtime();  // denormals, allocator (net/model_impl.h)
   torch::set_num_threads(o.torch_threads > 0 ? o.torch_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  net::configure_cpu_runtime();  // denormals (this thread and the intra-op pool), allocator (net/model_impl.h)
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) fail(out.string(), "cannot create model folder (" + ec.message() + ")");
@@ -334,6 +334,7 @@ void TrainingSession::run(Job& job) {
     std::vector<std::exception_ptr> errors(xs.size());
     auto run_share = [&](size_t i) {
       try {
+        net::configure_cpu_runtime();  // this thread's denormal flushing
         net::CoordNet& m = i == 0 ? impl.net : copies[i - 1];
         for (auto& p : m->parameters()) p.mutable_grad() = torch::Tensor();
         // masked_euclidean_loss is the mean over the share's valid pixels: weigh it by the share's part.

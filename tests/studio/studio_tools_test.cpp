@@ -141,7 +141,8 @@ TEST(studio, augment_lab_preview_is_the_engines_and_follows_the_sliders) {
   // "Use for training" and "Save": the training options and a config `scr train --config` reads (merge_json).
   EXPECT_DOUBLE_EQ(small.state["augment"]["training_augmentation"]["scale_min"].get<double>(), 0.6);
   EXPECT_TRUE(small.state["augment"]["training_augment"].get<bool>());
-  EXPECT_DOUBLE_EQ(large.state["augment"]["training_augmentation"]["scale_min"].get<double>(), 0.7);  // untouched
+  EXPECT_DOUBLE_EQ(large.state["augment"]["training_augmentation"]["scale_min"].get<double>(),
+                   TrainOptions::preset_options("cpu").augmentation.scale_min);  // untouched: the preset's
   ASSERT_TRUE(fs::exists(config));
   TrainOptions t = TrainOptions::preset_options("cpu");
   t.augment = false;

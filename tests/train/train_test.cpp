@@ -35,6 +35,8 @@ std::vector<TrainEvent> run_session(TrainingSession& s) {
 
 TrainOptions tiny_options() {
   TrainOptions o = TrainOptions::preset_options("cpu");
+  o.width = 0.25;  // small and on one thread: the tests' runs take seconds
+  o.replicas = 1;
   o.input_width = 64;
   o.input_height = 48;
   o.batch_size = 4;
