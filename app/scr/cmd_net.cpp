@@ -48,10 +48,11 @@ int cmd_train(int argc, char** argv) {
   add_scene_options(args, false);
   char note[256];
   std::snprintf(note, sizeof note,
-                "Ctrl-C writes a checkpoint and exits; --resume continues. cpu preset: width %.2g%s, %dx%d, batch %d, "
-                "%d steps, Adam %.2g with cosine decay (docs/training.md).",
+                "Ctrl-C writes a checkpoint and exits; --resume continues. cpu preset: width %.2g%s, %dx%d, batch %d "
+                "over %d replicas of %d thread(s), %d steps, Adam %.2g with cosine decay, narrower augmentation than "
+                "the paper's (docs/training.md).",
                 cpu.width, cpu.batch_norm ? " with BatchNorm" : "", cpu.input_width, cpu.input_height, cpu.batch_size,
-                cpu.max_steps, cpu.learning_rate);
+                cpu.replicas, cpu.torch_threads, cpu.max_steps, cpu.learning_rate);
   args.note(note);
   if (!args.parse(argc, argv)) return 0;
   if (args.get("scene").empty() || args.get("out").empty()) throw UsageError("--scene DIR and --out MODEL_DIR are required");
@@ -231,13 +232,18 @@ int cmd_bench_net(int argc, char** argv) {
   std::printf("\n%-44s %10s %10s\n", "training step (forward+backward+Adam)", "median ms", "images/s");
   for (const char* name : {"cpu", "paper"}) {
     TrainOptions o = TrainOptions::preset_options(name);
-    TimingStats t = time_train_step(o.width, o.input_width, o.input_height, o.batch_size, device, std::max(1, runs / (name[0] == 'p' ? 5 : 1)));
+    // One network on this command's threads: the preset's replicas are not modelled here (the trainer's
+    // log gives the steps/s of a real run).
+    TimingStats t = time_train_step(o.width, o.batch_norm, o.input_width, o.input_height, o.batch_size, device,
+                                    std::max(1, runs / (name[0] == 'p' ? 5 : 1)));
     char label[96];
-    std::snprintf(label, sizeof label, "%s: width %.2g, %dx%d, batch %d", name, o.width, o.input_width, o.input_height, o.batch_size);
+    std::snprintf(label, sizeof label, "%s: width %.2g%s, %dx%d, batch %d", name, o.width, o.batch_norm ? " BN" : "",
+                  o.input_width, o.input_height, o.batch_size);
     std::printf("%-44s %10.1f %10.1f\n", label, t.median_ms, o.batch_size * 1000.0 / t.median_ms);
     rows.push_back({{"figure", std::string("train_step_") + name}, {"device", device}, {"threads", threads}, {"median_ms", t.median_ms},
                     {"images_per_s", o.batch_size * 1000.0 / t.median_ms}});
   }
+  std::printf("(one network on %d thread(s); a preset's replicas are not modelled: scr train logs its steps/s)\n", threads);
   if (!args.get("json").empty()) save_json_file(args.get("json"), rows);
   return 0;
 }

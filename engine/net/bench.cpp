@@ -62,9 +62,10 @@ TimingStats time_patch_forward(int patches, int chunk, const std::string& device
   });
 }
 
-TimingStats time_train_step(double width, int width_px, int height_px, int batch, const std::string& device, int runs) {
+TimingStats time_train_step(double width, bool batch_norm, int width_px, int height_px, int batch, const std::string& device,
+                            int runs) {
   torch::Device d = to_device(device);
-  net::CoordNet model(width);
+  net::CoordNet model(width, batch_norm);
   model->to(d);
   model->train();
   torch::optim::Adam adam(model->parameters(), torch::optim::AdamOptions(1e-4));
