@@ -19,7 +19,7 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     // small images per step rather than few large ones, a short warm-up and a cosine decay from a high rate,
     // two replicas of one LibTorch thread each (data parallel: intra-op threads do not scale at this size),
     // one loader thread, and augmentation ranges narrower than the paper's (they fit faster and still cover
-    // the viewpoint changes of the test paths). About 14 minutes on the two cores.
+    // the viewpoint changes of the test paths). About 12 minutes on the two cores (docs/benchmarks.md).
     o.preset = "cpu";
     o.width = 0.5;
     o.batch_norm = true;
