@@ -302,7 +302,11 @@ void TrainingSession::run(Job& job) {
   // (docs/training.md). BatchNorm normalises each share by its own statistics; the model's running
   // statistics (used at test time) are those of the first share.
   std::vector<net::CoordNet> copies;
-  for (int r = 1; r < o.replicas; ++r) {
+  const int replicas = impl.device.is_cuda() ? 1 : o.replicas;
+  if (replicas != o.replicas)
+    message("replicas = " + std::to_string(o.replicas) + " is a CPU setting: on " + model.device() +
+            " one network takes the whole batch");
+  for (int r = 1; r < replicas; ++r) {
     net::CoordNet c(impl.config.width, impl.config.batch_norm);
     c->to(impl.device);
     c->train();
