@@ -71,6 +71,14 @@ void TrainOptions::check() const {
   check_range("torch_threads", torch_threads, 0, 1024);
   check_range("replicas", replicas, 1, 64);
   check_that(replicas <= batch_size, "replicas", "must not exceed batch_size (each replica needs a share)");
+  if (batch_norm) {
+    // BatchNorm in training needs more than one value per channel in every layer; the deepest layers are
+    // the input's size over 128, rounded up (1x1 at 64x48).
+    const int64_t deepest = static_cast<int64_t>((input_width + 127) / 128) * ((input_height + 127) / 128);
+    check_that(batch_size / replicas * deepest >= 2, "batch_size",
+               "with batch_norm each replica's share of the batch must hold at least 2 images at this input size "
+               "(batch_size " + std::to_string(batch_size) + ", replicas " + std::to_string(replicas) + ")");
+  }
   check_range("log_every", log_every, 1, 100000000);
   check_range("validate_every", validate_every, 0, 100000000);
   check_range("validation_frames", validation_frames, 1, 100000);

@@ -41,7 +41,8 @@ struct TrainOptions {
   int torch_threads = 0;            // LibTorch intra-op threads; 0 = its default
   int replicas = 1;                 // data parallel on the CPU: this many copies of the network, each on its
                                     // own thread with its share of the batch, gradients summed into one
-                                    // Adam step (1 = none; BatchNorm statistics are per share)
+                                    // Adam step (1 = none; BatchNorm statistics are per share;
+                                    // ignored on cuda)
   // Monitoring and safety.
   int log_every = 20;               // steps between metrics-log lines
   int validate_every = 500;         // steps between validations (also one at the end); 0 = only at the end

@@ -115,7 +115,7 @@ TEST(studio, training_curves_appear_and_the_model_predicts) {
   fs::path dir = scene(), shot = tmp.path() / "training.png", out = tmp.path() / "model";
   {
     std::ofstream cfg(tmp.path() / "train.json");
-    cfg << R"({"width": 0.25, "input_width": 64, "input_height": 48, "batch_size": 2, "max_steps": 12,
+    cfg << R"({"width": 0.25, "input_width": 64, "input_height": 48, "batch_size": 2, "replicas": 1, "max_steps": 12,
                "warmup_steps": 2, "log_every": 1, "validate_every": 6, "validation_frames": 1,
                "checkpoint_every": 12, "workers": 1, "device": "cpu", "seed": 3})";
   }

@@ -212,10 +212,23 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
               moved, differ);
   EXPECT_GT(moved, 0.01);
   EXPECT_LT(differ, 1e-3 * moved);
-  // More replicas than images in a batch is an options error.
+  // More replicas than images in a batch is an options error, and so is a share of one image with
+  // BatchNorm where the deepest layers are 1x1 (64x48).
   TrainOptions bad = tiny_options();
   bad.replicas = bad.batch_size + 1;
   EXPECT_THROW(bad.check(), Error);
+  TrainOptions one_each = tiny_options();
+  one_each.batch_norm = true;
+  one_each.batch_size = 2;
+  one_each.replicas = 2;
+  try {
+    one_each.check();
+    FAIL() << "a one-image share with BatchNorm at 64x48 passed check()";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("batch_size"), std::string::npos) << e.what();
+  }
+  one_each.replicas = 1;
+  EXPECT_NO_THROW(one_each.check());
 }
 
 TEST(train, stop_writes_a_checkpoint) {
