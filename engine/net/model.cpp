@@ -61,11 +61,18 @@ namespace net {
 
 void configure_cpu_runtime() {
   // The floating-point control register is per thread: every thread that runs the network sets it, and
-  // so do LibTorch's intra-op threads (one task per thread of the pool; each thread runs one of them).
-  at::globalContext().setFlushDenormal(true);
+  // so do LibTorch's intra-op threads (one task per thread of the pool: with LibTorch's OpenMP backend, the
+  // one Debian and pip builds use, each thread of the team runs one of them). A new thread inherits its
+  // creator's register, so this matters for threads made before the first call or by one that never made it.
+  // Once per thread and pool size, so that the per-frame and per-step calls cost nothing.
+  thread_local int configured_pool = 0;  // this thread's pool size when it and its pool were last set
   const int pool = at::get_num_threads();
-  if (pool > 1 && !at::in_parallel_region())
-    at::parallel_for(0, pool, 1, [](int64_t, int64_t) { at::globalContext().setFlushDenormal(true); });
+  if (configured_pool != pool) {
+    at::globalContext().setFlushDenormal(true);
+    if (pool > 1 && !at::in_parallel_region())
+      at::parallel_for(0, pool, 1, [](int64_t, int64_t) { at::globalContext().setFlushDenormal(true); });
+    configured_pool = pool;
+  }
   static std::once_flag once;
   std::call_once(once, [] {
     // 32 MB is glibc's largest mmap threshold on 64-bit; trimming only above 1 GB of free heap.

@@ -312,16 +312,16 @@ void TrainingSession::run(Job& job) {
     c->train();
     copies.push_back(c);
   }
+  // The parameter lists, once: Adam and the copies update these tensors in place. Only the weights are
+  // copied: the copies run in training mode only, where BatchNorm uses its share's statistics, so their
+  // running statistics are never read.
+  const std::vector<torch::Tensor> params = impl.net->parameters();
+  std::vector<std::vector<torch::Tensor>> copy_params;
+  for (auto& c : copies) copy_params.push_back(c->parameters());
   auto sync_copies = [&]() {
     torch::NoGradGuard no_grad;
-    const auto params = impl.net->parameters();
-    const auto buffers = impl.net->buffers();
-    for (auto& c : copies) {
-      auto cp = c->parameters();
-      auto cb = c->buffers();
+    for (auto& cp : copy_params)
       for (size_t i = 0; i < params.size(); ++i) cp[i].copy_(params[i]);
-      for (size_t i = 0; i < buffers.size(); ++i) cb[i].copy_(buffers[i]);
-    }
   };
   sync_copies();
   // Forward and backward of the whole batch; the gradient is that of the mean over all valid pixels.
@@ -332,15 +332,18 @@ void TrainingSession::run(Job& job) {
       return loss.item<double>();
     }
     const int64_t n = static_cast<int64_t>(copies.size()) + 1;
-    const auto xs = x.chunk(n, 0), ts = target.chunk(n, 0), ms = mask.chunk(n, 0);
+    // tensor_split: n shares whose sizes differ by at most one (chunk could leave a share of one image
+    // or fewer shares than replicas); TrainOptions::check() bounds the smallest one.
+    const auto xs = x.tensor_split(n, 0), ts = target.tensor_split(n, 0), ms = mask.tensor_split(n, 0);
     const double valid_total = std::max(1.0, mask.sum().item<double>());
     std::vector<double> parts(xs.size(), 0.0);
     std::vector<std::exception_ptr> errors(xs.size());
     auto run_share = [&](size_t i) {
       try {
-        net::configure_cpu_runtime();  // this thread's denormal flushing
         net::CoordNet& m = i == 0 ? impl.net : copies[i - 1];
-        for (auto& p : m->parameters()) p.mutable_grad() = torch::Tensor();
+        // The model's gradients were zeroed by Adam; a copy's still hold the last step's.
+        if (i > 0)
+          for (auto& p : copy_params[i - 1]) p.mutable_grad() = torch::Tensor();
         // masked_euclidean_loss is the mean over the share's valid pixels: weigh it by the share's part.
         const double w = std::max(1.0, ms[i].sum().item<double>()) / valid_total;
         torch::Tensor loss = net::masked_euclidean_loss(m->forward(xs[i]), ts[i], ms[i]) * w;
@@ -357,12 +360,9 @@ void TrainingSession::run(Job& job) {
     for (auto& e : errors)
       if (e) std::rethrow_exception(e);
     torch::NoGradGuard no_grad;
-    auto params = impl.net->parameters();
-    for (size_t k = 1; k < xs.size(); ++k) {
-      auto cp = copies[k - 1]->parameters();
+    for (size_t k = 1; k < xs.size(); ++k)
       for (size_t i = 0; i < params.size(); ++i)
-        if (cp[i].grad().defined()) params[i].mutable_grad().add_(cp[i].grad());
-    }
+        if (copy_params[k - 1][i].grad().defined()) params[i].mutable_grad().add_(copy_params[k - 1][i].grad());
     return std::accumulate(parts.begin(), parts.end(), 0.0);
   };
 
