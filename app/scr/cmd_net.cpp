@@ -10,6 +10,7 @@
 #include "core/progress.h"
 #include "core/rng.h"
 #include "data/image_io.h"
+#include "data/npy.h"
 #include "eval/plots.h"
 #include "eval/report.h"
 #include "net/bench.h"
@@ -148,9 +149,10 @@ int cmd_train(int argc, char** argv) {
 int cmd_eval(int argc, char** argv) {
   Args args("eval", "Localise a scene's test frames with a model (network + RANSAC/PnP) and print the paper's tables.");
   args.option("scene", "DIR", "scene folder").option("model", "MODEL_DIR", "model folder made by scr train")
-      .option("out", "DIR", "write frames.csv, summary.txt/.json, poses.txt (7-Scenes pseudo-GT evaluation format)")
+      .option("out", "DIR", "write frames.csv, summary.txt/.json, poses.txt (7-Scenes pseudo-GT evaluation format) and coordinates.csv (per frame: median coordinate error, inliers of the estimate and of the ground-truth pose)")
       .option("report", "DIR", "also write the cumulative error histograms (Figure 3) and the coordinate error histogram (Figure 4) as PNG")
       .option("frames", "N", "evaluate this many test frames, evenly spaced (0 = all)", "0")
+      .option("dump", "DIR", "also write each frame's predicted and ground-truth coordinates (SEQ/FRAME.pred.npy, .gt.npy, at the network's size) and its poses and intrinsics (SEQ/FRAME.json)")
       .option("device", "NAME", "cpu | cuda | auto", "auto");
   add_solver_options(args);
   add_scene_options(args, false);
@@ -162,6 +164,7 @@ int cmd_eval(int argc, char** argv) {
   eo.solver = solver_options_from(args);
   eo.max_frames = args.get_int("frames");
   eo.seed = args.get_u64("seed");
+  eo.keep_coords = !args.get("dump").empty();
   ProgressBar bar("eval", eo.max_frames > 0 ? std::min<int64_t>(eo.max_frames, scene.frames(Split::kTest).size())
                                             : static_cast<int64_t>(scene.frames(Split::kTest).size()));
   EvaluationRun run = evaluate_model(scene, model, eo, [&](int done, int) { bar.update(done); });
@@ -175,11 +178,32 @@ int cmd_eval(int argc, char** argv) {
   for (const auto& f : run.frames) net_ms.push_back(f.network_ms);
   std::printf("\nmedian per-frame coordinate error %.1f cm; network %.1f ms per frame, median (%s)\n",
               100 * run.median_coord_error_m, median(net_ms), model.device().c_str());
+  // Is the pose limited by the search or by the coordinates? Score the ground-truth pose like a hypothesis.
+  int truth_beaten = 0, solved = 0;
+  std::vector<double> truth_inliers;
+  for (const auto& f : run.frames) {
+    truth_inliers.push_back(f.truth_inliers);
+    if (!f.pose.success) continue;
+    ++solved;
+    if (f.pose.inliers > f.truth_inliers) ++truth_beaten;
+  }
+  if (!run.frames.empty())
+    std::printf("ground-truth pose: median %.0f inliers; the estimate has more on %d of %d solved frames (there the "
+                "coordinates favour a wrong pose)\n",
+                median(truth_inliers), truth_beaten, solved);
   std::vector<FrameEvaluation> poses;
   for (const auto& f : run.frames) poses.push_back(f.pose);
   if (!args.get("out").empty()) {
     fs::path out = args.get("out");
     write_frames_csv(out / "frames.csv", poses);
+    std::string coords_csv = "frame,coord_median_error_m,inliers,truth_inliers\n";
+    for (const auto& f : run.frames) {
+      char line[160];
+      std::snprintf(line, sizeof line, "%s,%.6f,%d,%d\n", f.pose.frame.c_str(), f.coord_median_error_m, f.pose.inliers,
+                    f.truth_inliers);
+      coords_csv += line;
+    }
+    write_file_atomic(out / "coordinates.csv", coords_csv);
     write_file_atomic(out / "summary.txt", format_summary_table({run.summary}));
     Json j = summary_to_json(run.summary);
     j["coordinates"] = coordinate_accuracy_to_json(run.coordinates);
@@ -193,7 +217,36 @@ int cmd_eval(int argc, char** argv) {
       est.push_back(PoseEstimate{image, f.pose.world_from_cam_est.inverse()});
     }
     write_pose_estimates(out / "poses.txt", est);
-    std::printf("wrote %s/{frames.csv,summary.txt,summary.json,poses.txt}\n", out.c_str());
+    std::printf("wrote %s/{frames.csv,coordinates.csv,summary.txt,summary.json,poses.txt}\n", out.c_str());
+  }
+  if (!args.get("dump").empty()) {
+    const fs::path dir = args.get("dump");
+    auto rigid_json = [](const Rigid3& t) {
+      Json rows = Json::array();
+      const Eigen::Matrix4d m = t.matrix();
+      for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+      return rows;
+    };
+    for (const auto& f : run.frames) {
+      const FrameId id = FrameId::parse(f.pose.frame);
+      const fs::path base = dir / id.sequence / id.stem();
+      fs::create_directories(base.parent_path());
+      write_npy(base.string() + ".pred.npy", f.predicted);
+      write_npy(base.string() + ".gt.npy", f.truth);
+      const PinholeCamera& c = f.coords_camera;
+      Json j = {{"frame", f.pose.frame},
+                {"camera", {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}}},
+                {"world_from_cam_gt", rigid_json(f.pose.world_from_cam_gt)},
+                {"success", f.pose.success},
+                {"rotation_deg", f.pose.success ? f.pose.rotation_deg : -1.0},
+                {"translation_m", f.pose.success ? f.pose.translation_m : -1.0},
+                {"inliers", f.pose.inliers},
+                {"truth_inliers", f.truth_inliers},
+                {"coord_median_error_m", f.coord_median_error_m}};
+      if (f.pose.success) j["world_from_cam_est"] = rigid_json(f.pose.world_from_cam_est);
+      save_json_file(base.string() + ".json", j);
+    }
+    std::printf("wrote %zu frames' coordinates to %s\n", run.frames.size(), dir.c_str());
   }
   if (!args.get("report").empty()) {
     fs::path dir = args.get("report");

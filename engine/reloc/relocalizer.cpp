@@ -7,6 +7,7 @@
 
 #include "core/options.h"
 #include "core/rng.h"
+#include "solver/ransac.h"
 
 namespace scr {
 namespace {
@@ -32,8 +33,8 @@ LocalizeResult localize_image(const Model& model, const cv::Mat& color, const Pi
   r.coords = model.predict(color);
   r.network_ms = ms_since(t0);
   r.coords_camera = image_camera.scaled_to(r.coords.cols, r.coords.rows);
-  std::vector<Correspondence> c = grid_correspondences(r.coords, r.coords_camera, image_camera, grid);
-  r.solver = solve_pose(c, image_camera, solver, seed);
+  r.correspondences = grid_correspondences(r.coords, r.coords_camera, image_camera, grid);
+  r.solver = solve_pose(r.correspondences, image_camera, solver, seed);
   return r;
 }
 
@@ -69,6 +70,8 @@ EvaluationRun evaluate_model(const Scene& scene, const Model& model, const Evalu
     e.pose = evaluate_frame(ids[i].name(), r.solver.success, r.solver.world_from_cam, f->world_from_cam,
                             r.solver.inlier_count, r.solver.timings.total_ms + r.network_ms, options.thresholds);
     e.network_ms = r.network_ms;
+    e.truth_inliers = PnpProblem(r.correspondences, full)
+                          .count_inliers(f->world_from_cam.inverse(), options.solver.inlier_threshold_px);
     CoordinateAccuracy acc = coordinate_accuracy(r.coords, f->coords, options.coordinate_thresholds_m);
     if (first) {
       run.coordinates = acc;
@@ -89,7 +92,11 @@ EvaluationRun evaluate_model(const Scene& scene, const Model& model, const Evalu
       }
     e.coord_median_error_m = median(errs);
     medians.push_back(e.coord_median_error_m);
-    if (options.keep_coords) e.predicted = r.coords;
+    if (options.keep_coords) {
+      e.predicted = r.coords;
+      e.truth = f->coords;
+    }
+    e.coords_camera = r.coords_camera;
     poses.push_back(e.pose);
     run.frames.push_back(std::move(e));
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(ids.size()));

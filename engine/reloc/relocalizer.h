@@ -18,6 +18,7 @@ namespace scr {
 struct LocalizeResult {
   cv::Mat coords;            // predicted scene coordinates (CV_32FC3) at the model's input resolution
   PinholeCamera coords_camera;
+  std::vector<Correspondence> correspondences;  // the grid the solver saw (pixels in original-image units)
   SolverResult solver;       // pose (world_from_cam, cam_from_world), inliers, status, timings
   double network_ms = 0;     // forward pass (with resizing)
 };
@@ -35,15 +36,20 @@ struct EvaluationOptions {
   std::vector<double> coordinate_thresholds_m = {0.05, 0.10};  // Table 4 distances
   int max_frames = 0;                // 0 = every test frame; else this many, evenly spaced
   uint64_t seed = 1;                 // solver seed of frame i is derive(seed, i)
-  bool keep_coords = false;          // keep each frame's predicted coordinates in the result (Studio)
+  bool keep_coords = false;          // keep each frame's predicted and ground-truth coordinates (Studio, --dump)
   void check() const;
 };
 
 struct EvaluatedFrame {
   FrameEvaluation pose;
   double coord_median_error_m = 0;   // median over pixels with valid ground truth and prediction
+  // Inliers (within tau) of the ground-truth pose among the solver's correspondences: when the estimate has
+  // more (pose.inliers), the network's errors favour a wrong pose and no RANSAC search could recover it.
+  int truth_inliers = 0;
   double network_ms = 0;
   cv::Mat predicted;                 // only with keep_coords
+  cv::Mat truth;                     // only with keep_coords: the ground truth at the same size
+  PinholeCamera coords_camera;       // the intrinsics of those images
 };
 
 struct EvaluationRun {

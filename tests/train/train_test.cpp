@@ -137,6 +137,43 @@ TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
   EXPECT_GE(metric_lines(req.out_dir).size(), losses.size());
   Json model_json = load_json_file(req.out_dir / "model.json");
   EXPECT_EQ(model_json["train"]["max_steps"], 150);
+
+  // The evaluation keeps what `scr eval --dump` writes, and scores the ground-truth pose on the solver's grid.
+  EvaluationOptions eo;
+  eo.keep_coords = true;
+  EvaluationRun run = evaluate_model(sc, m, eo);
+  ASSERT_FALSE(run.frames.empty());
+  const auto& tests = sc.frames(Split::kTest);
+  int with_inliers = 0;
+  for (size_t i = 0; i < run.frames.size(); ++i) {
+    const EvaluatedFrame& e = run.frames[i];
+    Frame f = sc.load(tests[i]);
+    ASSERT_EQ(e.pose.frame, tests[i].name());
+    ASSERT_EQ(e.truth.size(), f.coords.size());
+    ASSERT_EQ(e.predicted.size(), f.coords.size());
+    EXPECT_EQ(cv::norm(e.predicted, m.predict(f.color), cv::NORM_INF), 0.0);
+    for (int v = 0; v < f.height(); ++v)
+      for (int u = 0; u < f.width(); ++u) {
+        const cv::Vec3f a = e.truth.at<cv::Vec3f>(v, u), b = f.coords.at<cv::Vec3f>(v, u);
+        if (std::isnan(b[0])) {
+          EXPECT_TRUE(std::isnan(a[0]));
+        } else {
+          EXPECT_EQ(a, b);
+        }
+      }
+    // The ground truth's inliers, counted here in double precision from the same grid.
+    const PinholeCamera full = sc.full_camera(tests[i]);
+    const Rigid3 cam_from_world = f.world_from_cam.inverse();
+    int count = 0;
+    for (const Correspondence& c : grid_correspondences(e.predicted, e.coords_camera, full, eo.grid)) {
+      if (!is_usable(c)) continue;
+      const Eigen::Vector3d p = cam_from_world.rotation * c.p_world + cam_from_world.translation;
+      if (p.z() > 0 && (full.project(p) - c.pixel).norm() < eo.solver.inlier_threshold_px) ++count;
+    }
+    EXPECT_NEAR(e.truth_inliers, count, 2) << e.pose.frame;  // float scoring vs double at the threshold
+    if (count > 0) ++with_inliers;
+  }
+  EXPECT_GT(with_inliers, 0);  // the count above is not trivially zero
 }
 
 TEST(train, checkpoint_resume_continues_at_the_same_step) {
