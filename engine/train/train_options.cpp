@@ -127,7 +127,13 @@ void TrainOptions::merge_json(const Json& j, const std::string& where) {
   json_get(j, "epochs", epochs, where);
   json_get(j, "max_steps", max_steps, where);
   json_get(j, "augment", augment, where);
-  if (j.contains("augmentation")) augmentation = AugmentOptions::from_json(j["augmentation"], where + ": augmentation");
+  if (j.contains("augmentation")) {
+    // Over the options so far (the preset's), like every other key: a config naming one range keeps the rest.
+    if (!j["augmentation"].is_object()) fail(where, "augmentation: must be a JSON object");
+    Json merged = augmentation.to_json();
+    merged.update(j["augmentation"]);
+    augmentation = AugmentOptions::from_json(merged, where + ": augmentation");
+  }
   json_get(j, "workers", workers, where);
   json_get(j, "prefetch", prefetch, where);
   json_get(j, "torch_threads", torch_threads, where);

@@ -86,6 +86,14 @@ TEST(train, presets_and_options_check) {
   merged.merge_json(cpu.to_json(), "cfg");
   EXPECT_EQ(merged.to_json(), cpu.to_json());
   EXPECT_THROW(merged.merge_json(Json{{"learning_rat", 1}}, "cfg"), Error);
+  // A config naming one augmentation range keeps the preset's other ranges (not the paper's defaults).
+  TrainOptions wider = cpu;
+  wider.merge_json(Json{{"augmentation", {{"translation_max_m", 0.6}}}}, "cfg");
+  EXPECT_DOUBLE_EQ(wider.augmentation.translation_max_m, 0.6);
+  EXPECT_DOUBLE_EQ(wider.augmentation.rotation_max_deg, cpu.augmentation.rotation_max_deg);
+  EXPECT_NE(cpu.augmentation.rotation_max_deg, AugmentOptions{}.rotation_max_deg);  // the check above can fail
+  EXPECT_THROW(wider.merge_json(Json{{"augmentation", {{"p_3d", 2.0}}}}, "cfg"), Error);
+  EXPECT_THROW(wider.merge_json(Json{{"augmentation", {{"scal_min", 1.0}}}}, "cfg"), Error);
 }
 
 TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
