@@ -8,7 +8,7 @@ Frame apply_augment(const Frame& sample, const AugmentParams& params, const Augm
                     Reproject3dStats* stats) {
   switch (params.mode) {
     case AugmentMode::k2d:
-      return augment_2d(sample, params.affine, params.fill_rgb);
+      return augment_2d(sample, params.affine, params.fill_rgb, options.subpixel_depth_ratio);
     case AugmentMode::k3d:
       return augment_3d(sample, params.perturb, params.noise_seed, options, stats);
     case AugmentMode::kOriginal:

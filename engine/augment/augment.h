@@ -50,6 +50,12 @@ struct AugmentOptions {
   double splat_depth_ratio = 0.05;   // neighbours whose new depths differ by more than this fraction are
                                      // different surfaces (no splat bridges them; a splat overwrites a pixel
                                      // only if it is nearer by more than this); [0, 10]
+  // 2D labels (not in the paper). 0: each output coordinate is the nearest source pixel's (the exact rule of
+  // augment_2d). > 0: where the four source pixels around the sampled position are valid and their depths
+  // differ by at most this fraction of the nearest, the coordinate on the sampled position's own ray instead
+  // (inverse depth interpolated bilinearly, exact on a plane), so labels sit where the bilinear colour was
+  // taken rather than up to half a pixel away; [0, 10]
+  double subpixel_depth_ratio = 0.0;
 
   void check() const;  // throws scr::Error naming the field and its allowed range
   Json to_json() const;
@@ -117,8 +123,12 @@ AugmentParams sample_augment_params(const AugmentOptions& options, Rng& rng);
 // -0.5 <= x < W - 0.5 and -0.5 <= y < H - 0.5. Colour: bilinear at (x, y) (cv::warpAffine, replicated
 // border) where there is a source, exactly fill_rgb where there is none. Coordinates and mask: nearest,
 // exactly: the source pixel (floor(x + 0.5), floor(y + 0.5)) if there is a source and it is valid there;
-// otherwise mask 0, coordinates NaN. Pose, intrinsics and id unchanged.
-Frame augment_2d(const Frame& sample, const Affine2dParams& params, const std::array<uint8_t, 3>& fill_rgb);
+// otherwise mask 0, coordinates NaN. With subpixel_depth_ratio > 0 (AugmentOptions) a pixel whose four
+// source pixels around (x, y) are valid and within that depth ratio gets instead the point on the ray of
+// (x, y) in the sample's camera, at the inverse depth interpolated bilinearly between them. Pose, intrinsics
+// and id unchanged.
+Frame augment_2d(const Frame& sample, const Affine2dParams& params, const std::array<uint8_t, 3>& fill_rgb,
+                 double subpixel_depth_ratio = 0.0);
 
 // The 3D re-projection with the same intrinsics: every valid p_world is projected into the new camera
 // (world_from_newcam = world_from_cam * delta) to its nearest pixel with a z-buffer (nearest point wins;
@@ -132,7 +142,8 @@ Frame augment_2d(const Frame& sample, const Affine2dParams& params, const std::a
 Frame augment_3d(const Frame& sample, const Perturb3dParams& params, uint64_t noise_seed,
                  const AugmentOptions& options = {}, Reproject3dStats* stats = nullptr);
 
-// Applies params.mode's warp (kOriginal: a deep copy). `options` supplies the 3D re-projection details.
+// Applies params.mode's warp (kOriginal: a deep copy). `options` supplies the 3D re-projection details and
+// the 2D labels' subpixel_depth_ratio.
 Frame apply_augment(const Frame& sample, const AugmentParams& params, const AugmentOptions& options = {},
                     Reproject3dStats* stats = nullptr);
 

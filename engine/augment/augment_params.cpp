@@ -59,6 +59,7 @@ void AugmentOptions::check() const {
   check_range("near_m", near_m, 1e-6, 100.0);
   check_range("splat_max_radius_px", splat_max_radius_px, 0.0, 32.0);
   check_range("splat_depth_ratio", splat_depth_ratio, 0.0, 10.0);
+  check_range("subpixel_depth_ratio", subpixel_depth_ratio, 0.0, 10.0);
 }
 
 namespace {
@@ -84,6 +85,7 @@ constexpr OptionField kOptionFields[] = {
     {"near_m", &AugmentOptions::near_m},
     {"splat_max_radius_px", &AugmentOptions::splat_max_radius_px},
     {"splat_depth_ratio", &AugmentOptions::splat_depth_ratio},
+    {"subpixel_depth_ratio", &AugmentOptions::subpixel_depth_ratio},
 };
 
 Json vector_json(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }

@@ -37,6 +37,7 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     o.augmentation.scale_max = 1.25;
     o.augmentation.angle_max_deg = 20.0;
     o.augmentation.translation_max_m = 0.3;
+    o.augmentation.subpixel_depth_ratio = 0.05;  // 2D labels on the sampled ray (docs/training.md item 23)
     o.workers = 1;
     o.torch_threads = 1;
     o.replicas = 2;

@@ -192,6 +192,71 @@ TEST(augment, two_d_colour_is_bilinear) {
   EXPECT_GT(sum_nearest / n, 2 * sum_err / n);  // the check can tell nearest from bilinear
 }
 
+// Sub-pixel labels (subpixel_depth_ratio > 0): on a tilted plane every label is the plane's point on the ray
+// of the inverse-mapped source position, where the colour was sampled; the nearest rule is half a pixel off.
+TEST(augment, two_d_subpixel_labels_lie_on_the_sampled_ray) {
+  const int w = 64, h = 48;
+  const double z0 = 2.0, tilt = std::tan(30.0 * M_PI / 180.0);
+  Frame f = test::plane_frame(w, h, z0, 30.0);
+  Affine2dParams a;
+  a.translation_x = 0.013;
+  a.translation_y = -0.021;
+  a.rotation_deg = 7.7;
+  a.scale = 1.13;
+  Frame sub = augment_2d(f, a, {0, 0, 0}, 0.05), nearest = augment_2d(f, a, {0, 0, 0});
+  const Eigen::Matrix<double, 2, 3> m = a.src_from_out(w, h);
+  const Rigid3 cam_from_world = f.world_from_cam.inverse();
+  double max_sub = 0, sum_nearest = 0;
+  int n = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double sx = m(0, 0) * x + m(0, 1) * y + m(0, 2), sy = m(1, 0) * x + m(1, 1) * y + m(1, 2);
+      if (!(sx >= 0 && sx < w - 1 && sy >= 0 && sy < h - 1)) continue;  // all four neighbours inside
+      ASSERT_TRUE(sub.mask.at<uint8_t>(y, x)) << x << "," << y;
+      // The plane z = z0 + tilt * x_cam meets the ray of (sx, sy) at z = z0 / (1 - tilt * a).
+      const double ray_a = (sx - f.camera.cx) / f.camera.fx;
+      const Eigen::Vector3d truth = f.world_from_cam * f.camera.backproject(sx, sy, z0 / (1.0 - tilt * ray_a));
+      const cv::Vec3f s = sub.coords.at<cv::Vec3f>(y, x), q = nearest.coords.at<cv::Vec3f>(y, x);
+      max_sub = std::max(max_sub, (Eigen::Vector3d(s[0], s[1], s[2]) - truth).norm());
+      sum_nearest += (Eigen::Vector3d(q[0], q[1], q[2]) - truth).norm();
+      // It projects onto the sampled position.
+      const Eigen::Vector2d px = f.camera.project(cam_from_world * Eigen::Vector3d(s[0], s[1], s[2]));
+      EXPECT_LT((px - Eigen::Vector2d(sx, sy)).norm(), 1e-3);
+      ++n;
+    }
+  ASSERT_GT(n, w * h / 2);
+  EXPECT_LT(max_sub, 1e-5);                 // float precision, metres
+  EXPECT_GT(sum_nearest / n, 1000 * max_sub);  // the nearest rule is measurably off (the check can fail)
+  EXPECT_TRUE(test::same_bytes(sub.color, nearest.color));
+}
+
+// Across a depth edge the four source pixels are different surfaces: the label falls back to the nearest
+// source pixel (never a point between the surfaces); so do pixels next to an invalid one.
+TEST(augment, two_d_subpixel_labels_fall_back_to_nearest_at_edges) {
+  const int w = 64, h = 48;
+  Frame f = test::frame_from_depth_fn(w, h, [](int u, int v) { return v == 10 ? 0.0 : (u < 30 ? 1.5 : 3.0); });
+  Affine2dParams a;
+  a.translation_x = 0.0071;
+  a.translation_y = 0.0093;
+  Frame sub = augment_2d(f, a, {0, 0, 0}, 0.05), nearest = augment_2d(f, a, {0, 0, 0});
+  const Eigen::Matrix<double, 2, 3> m = a.src_from_out(w, h);
+  int edges = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double sx = m(0, 0) * x + m(0, 1) * y + m(0, 2), sy = m(1, 0) * x + m(1, 1) * y + m(1, 2);
+      const int x0 = static_cast<int>(std::floor(sx)), y0 = static_cast<int>(std::floor(sy));
+      const bool straddles = (x0 <= 29 && x0 + 1 >= 30) || (y0 <= 10 && y0 + 1 >= 10);
+      if (!straddles || x0 < 0 || y0 < 0 || x0 + 1 >= w || y0 + 1 >= h) continue;
+      ++edges;
+      EXPECT_EQ(sub.mask.at<uint8_t>(y, x), nearest.mask.at<uint8_t>(y, x));
+      if (nearest.mask.at<uint8_t>(y, x)) {
+        EXPECT_TRUE(same_point(sub.coords.at<cv::Vec3f>(y, x), nearest.coords.at<cv::Vec3f>(y, x))) << x << "," << y;
+      }
+    }
+  EXPECT_GT(edges, 50);
+  EXPECT_THROW(augment_2d(f, a, {0, 0, 0}, -1.0), Error);
+}
+
 TEST(augment, two_d_identity_is_the_frame) {
   Frame f = test::synth_frame("room", 160, 120, 0);
   Frame out = augment_2d(f, Affine2dParams{}, {1, 2, 3});

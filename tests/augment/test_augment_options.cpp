@@ -53,6 +53,7 @@ TEST(augment, options_check_rejects_bad_values_naming_the_field) {
       {"near_m", [](AugmentOptions& o) { o.near_m = 0; }},
       {"splat_max_radius_px", [](AugmentOptions& o) { o.splat_max_radius_px = 100; }},
       {"splat_depth_ratio", [](AugmentOptions& o) { o.splat_depth_ratio = -1; }},
+      {"subpixel_depth_ratio", [](AugmentOptions& o) { o.subpixel_depth_ratio = -0.01; }},
   };
   for (const Case& c : cases) {
     AugmentOptions o;
@@ -86,10 +87,11 @@ TEST(augment, options_json_round_trip) {
   o.near_m = 0.02;
   o.splat_max_radius_px = 2;
   o.splat_depth_ratio = 0.1;
+  o.subpixel_depth_ratio = 0.07;
   Json j = Json::parse(o.to_json().dump());
   AugmentOptions r = AugmentOptions::from_json(j, "test.json");
   EXPECT_EQ(r.to_json(), o.to_json());
-  EXPECT_EQ(j.size(), 15u);  // every field is written
+  EXPECT_EQ(j.size(), 16u);  // every field is written
   EXPECT_DOUBLE_EQ(r.scale_min, 0.9);
   EXPECT_DOUBLE_EQ(r.p_original, 0.5);
 
