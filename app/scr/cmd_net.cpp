@@ -164,10 +164,39 @@ int cmd_eval(int argc, char** argv) {
   eo.solver = solver_options_from(args);
   eo.max_frames = args.get_int("frames");
   eo.seed = args.get_u64("seed");
-  eo.keep_coords = !args.get("dump").empty();
   ProgressBar bar("eval", eo.max_frames > 0 ? std::min<int64_t>(eo.max_frames, scene.frames(Split::kTest).size())
                                             : static_cast<int64_t>(scene.frames(Split::kTest).size()));
-  EvaluationRun run = evaluate_model(scene, model, eo, [&](int done, int) { bar.update(done); });
+  // --dump: each frame's coordinates as it is evaluated (not kept in memory).
+  EvaluatedFrameSink dump;
+  const fs::path dump_dir = args.get("dump");
+  if (!dump_dir.empty())
+    dump = [&](const EvaluatedFrame& f, const cv::Mat& predicted, const cv::Mat& truth) {
+      auto rigid_json = [](const Rigid3& t) {
+        Json rows = Json::array();
+        const Eigen::Matrix4d m = t.matrix();
+        for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+        return rows;
+      };
+      const FrameId id = FrameId::parse(f.pose.frame);
+      const fs::path base = dump_dir / id.sequence / id.stem();
+      fs::create_directories(base.parent_path());
+      write_npy(base.string() + ".pred.npy", predicted);
+      write_npy(base.string() + ".gt.npy", truth);
+      const PinholeCamera& c = f.coords_camera;
+      Json j = {{"frame", f.pose.frame},
+                {"camera", {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}}},
+                {"world_from_cam_gt", rigid_json(f.pose.world_from_cam_gt)},
+                {"success", f.pose.success},
+                {"rotation_deg", f.pose.success ? Json(f.pose.rotation_deg) : Json(nullptr)},
+                {"translation_m", f.pose.success ? Json(f.pose.translation_m) : Json(nullptr)},
+                {"inliers", f.pose.inliers},
+                {"truth_inliers", f.truth_inliers},
+                {"coord_median_error_m", f.coord_median_error_m}};
+      if (f.pose.success) j["world_from_cam_est"] = rigid_json(f.pose.world_from_cam_est);
+      save_json_file(base.string() + ".json", j);
+    };
+  EvaluationRun run = evaluate_model(scene, model, eo, [&](int done, int) { bar.update(done); }, {}, dump);
+  if (dump) std::printf("wrote %zu frames' coordinates to %s\n", run.frames.size(), dump_dir.c_str());
   bar.finish();
   std::printf("%s", format_summary_table({run.summary}).c_str());
   std::printf("\nscene coordinates (Table 4), %lld pixels compared:", static_cast<long long>(run.coordinates.compared));
@@ -218,35 +247,6 @@ int cmd_eval(int argc, char** argv) {
     }
     write_pose_estimates(out / "poses.txt", est);
     std::printf("wrote %s/{frames.csv,coordinates.csv,summary.txt,summary.json,poses.txt}\n", out.c_str());
-  }
-  if (!args.get("dump").empty()) {
-    const fs::path dir = args.get("dump");
-    auto rigid_json = [](const Rigid3& t) {
-      Json rows = Json::array();
-      const Eigen::Matrix4d m = t.matrix();
-      for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-      return rows;
-    };
-    for (const auto& f : run.frames) {
-      const FrameId id = FrameId::parse(f.pose.frame);
-      const fs::path base = dir / id.sequence / id.stem();
-      fs::create_directories(base.parent_path());
-      write_npy(base.string() + ".pred.npy", f.predicted);
-      write_npy(base.string() + ".gt.npy", f.truth);
-      const PinholeCamera& c = f.coords_camera;
-      Json j = {{"frame", f.pose.frame},
-                {"camera", {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}}},
-                {"world_from_cam_gt", rigid_json(f.pose.world_from_cam_gt)},
-                {"success", f.pose.success},
-                {"rotation_deg", f.pose.success ? f.pose.rotation_deg : -1.0},
-                {"translation_m", f.pose.success ? f.pose.translation_m : -1.0},
-                {"inliers", f.pose.inliers},
-                {"truth_inliers", f.truth_inliers},
-                {"coord_median_error_m", f.coord_median_error_m}};
-      if (f.pose.success) j["world_from_cam_est"] = rigid_json(f.pose.world_from_cam_est);
-      save_json_file(base.string() + ".json", j);
-    }
-    std::printf("wrote %zu frames' coordinates to %s\n", run.frames.size(), dir.c_str());
   }
   if (!args.get("report").empty()) {
     fs::path dir = args.get("report");

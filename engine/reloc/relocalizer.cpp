@@ -39,7 +39,8 @@ LocalizeResult localize_image(const Model& model, const cv::Mat& color, const Pi
 }
 
 EvaluationRun evaluate_model(const Scene& scene, const Model& model, const EvaluationOptions& options,
-                             const std::function<void(int, int)>& progress, const std::function<bool()>& should_stop) {
+                             const std::function<void(int, int)>& progress, const std::function<bool()>& should_stop,
+                             const EvaluatedFrameSink& on_frame) {
   options.check();
   const auto& all = scene.frames(Split::kTest);
   std::vector<FrameId> ids;
@@ -97,6 +98,7 @@ EvaluationRun evaluate_model(const Scene& scene, const Model& model, const Evalu
       e.truth = f->coords;
     }
     e.coords_camera = r.coords_camera;
+    if (on_frame) on_frame(e, r.coords, f->coords);
     poses.push_back(e.pose);
     run.frames.push_back(std::move(e));
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(ids.size()));

@@ -36,7 +36,7 @@ struct EvaluationOptions {
   std::vector<double> coordinate_thresholds_m = {0.05, 0.10};  // Table 4 distances
   int max_frames = 0;                // 0 = every test frame; else this many, evenly spaced
   uint64_t seed = 1;                 // solver seed of frame i is derive(seed, i)
-  bool keep_coords = false;          // keep each frame's predicted and ground-truth coordinates (Studio, --dump)
+  bool keep_coords = false;          // keep each frame's predicted and ground-truth coordinates (Studio)
   void check() const;
 };
 
@@ -60,11 +60,15 @@ struct EvaluationRun {
   double median_coord_error_m = 0;   // median of the per-frame medians
 };
 
+// Called once per evaluated frame with its result and its predicted and ground-truth coordinate images
+// (at the network's size), whether or not keep_coords keeps them: `scr eval --dump` writes them as it goes.
+using EvaluatedFrameSink = std::function<void(const EvaluatedFrame&, const cv::Mat& predicted, const cv::Mat& truth)>;
+
 // Localises the scene's test frames (loaded at the model's input resolution for the coordinate metrics;
 // poses use the full-resolution camera). progress(done, total) after each frame; a true return of
 // `should_stop` ends the run early with the frames so far.
 EvaluationRun evaluate_model(const Scene& scene, const Model& model, const EvaluationOptions& options,
                              const std::function<void(int, int)>& progress = {},
-                             const std::function<bool()>& should_stop = {});
+                             const std::function<bool()>& should_stop = {}, const EvaluatedFrameSink& on_frame = {});
 
 }  // namespace scr

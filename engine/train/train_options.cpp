@@ -19,7 +19,7 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     // small images per step rather than few large ones, a short warm-up and a cosine decay from a high rate,
     // two replicas of one LibTorch thread each (data parallel: intra-op threads do not scale at this size),
     // one loader thread, and augmentation ranges narrower than the paper's (they fit faster and still cover
-    // the viewpoint changes of the test paths). About 12 minutes on the two cores (docs/benchmarks.md).
+    // the viewpoint changes of the test paths). 12 to 15 minutes on the two cores (docs/benchmarks.md).
     o.preset = "cpu";
     o.width = 0.5;
     o.batch_norm = true;
@@ -36,7 +36,7 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     o.augmentation.scale_min = 0.8;
     o.augmentation.scale_max = 1.25;
     o.augmentation.angle_max_deg = 20.0;
-    o.augmentation.translation_max_m = 0.3;
+    o.augmentation.translation_max_m = 0.6;  // the nearest training view of a test view: a median 0.5 m away
     o.augmentation.subpixel_depth_ratio = 0.05;  // 2D labels on the sampled ray (docs/training.md item 23)
     o.workers = 1;
     o.torch_threads = 1;

@@ -149,8 +149,14 @@ TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
   // The evaluation keeps what `scr eval --dump` writes, and scores the ground-truth pose on the solver's grid.
   EvaluationOptions eo;
   eo.keep_coords = true;
-  EvaluationRun run = evaluate_model(sc, m, eo);
+  std::vector<cv::Mat> sunk;  // what `scr eval --dump` is given
+  EvaluationRun run = evaluate_model(sc, m, eo, {}, {}, [&](const EvaluatedFrame& e, const cv::Mat& p, const cv::Mat& t) {
+    EXPECT_EQ(cv::norm(p, e.predicted, cv::NORM_INF), 0.0);
+    EXPECT_EQ(t.size(), p.size());
+    sunk.push_back(p);
+  });
   ASSERT_FALSE(run.frames.empty());
+  EXPECT_EQ(sunk.size(), run.frames.size());
   const auto& tests = sc.frames(Split::kTest);
   int with_inliers = 0;
   for (size_t i = 0; i < run.frames.size(); ++i) {
