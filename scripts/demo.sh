@@ -25,7 +25,7 @@ echo "== scr scene info $scene"
 
 # The folder name carries the preset's version: a model of an earlier cpu preset (or ground truth) is not
 # resumed or re-evaluated as if it were this one. Bump it when the preset changes.
-model="$cache/models/$(basename "$scene")-cpu-v4"
+model="$cache/models/$(basename "$scene")-cpu-v5"
 if [ -f "$model/train_state.json" ] && grep -q '"step": *\([0-9]*\)' "$model/train_state.json" &&
    [ "$(sed -n 's/.*"step": *\([0-9]*\).*/\1/p' "$model/train_state.json")" = \
      "$(sed -n 's/.*"total_steps": *\([0-9]*\).*/\1/p' "$model/train_state.json")" ]; then

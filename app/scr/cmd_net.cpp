@@ -50,8 +50,8 @@ int cmd_train(int argc, char** argv) {
   char note[256];
   std::snprintf(note, sizeof note,
                 "Ctrl-C writes a checkpoint and exits; --resume continues. cpu preset: width %.2g%s, %dx%d, batch %d "
-                "over %d replicas of %d thread(s), %d steps, Adam %.2g with cosine decay, narrower augmentation than "
-                "the paper's (docs/training.md).",
+                "over %d replicas of %d thread(s), %d steps, Adam %.2g with cosine decay, augmentation ranges of its "
+                "own (docs/training.md).",
                 cpu.width, cpu.batch_norm ? " with BatchNorm" : "", cpu.input_width, cpu.input_height, cpu.batch_size,
                 cpu.replicas, cpu.torch_threads, cpu.max_steps, cpu.learning_rate);
   args.note(note);
@@ -152,7 +152,7 @@ int cmd_eval(int argc, char** argv) {
       .option("out", "DIR", "write frames.csv, summary.txt/.json, poses.txt (7-Scenes pseudo-GT evaluation format) and coordinates.csv (per frame: median coordinate error, inliers of the estimate and of the ground-truth pose)")
       .option("report", "DIR", "also write the cumulative error histograms (Figure 3) and the coordinate error histogram (Figure 4) as PNG")
       .option("frames", "N", "evaluate this many test frames, evenly spaced (0 = all)", "0")
-      .option("dump", "DIR", "also write each frame's predicted and ground-truth coordinates (SEQ/FRAME.pred.npy, .gt.npy, at the network's size) and its poses and intrinsics (SEQ/FRAME.json)")
+      .option("dump", "DIR", "also write each frame's predicted and ground-truth coordinates (SEQ/FRAME.pred.npy, .gt.npy, at the network's size) and SEQ/FRAME.json: the poses (world_from_cam, 4x4 row-major), errors, inliers and intrinsics (camera: the coordinates', image_camera: the original image's)")
       .option("device", "NAME", "cpu | cuda | auto", "auto");
   add_solver_options(args);
   add_scene_options(args, false);
@@ -182,13 +182,16 @@ int cmd_eval(int argc, char** argv) {
       fs::create_directories(base.parent_path());
       write_npy(base.string() + ".pred.npy", predicted);
       write_npy(base.string() + ".gt.npy", truth);
-      const PinholeCamera& c = f.coords_camera;
+      auto camera_json = [](const PinholeCamera& c) {
+        return Json{{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}};
+      };
       Json j = {{"frame", f.pose.frame},
-                {"camera", {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}}},
+                {"camera", camera_json(f.coords_camera)},
+                {"image_camera", camera_json(scene.full_camera(id))},
                 {"world_from_cam_gt", rigid_json(f.pose.world_from_cam_gt)},
                 {"success", f.pose.success},
-                {"rotation_deg", f.pose.success ? Json(f.pose.rotation_deg) : Json(nullptr)},
-                {"translation_m", f.pose.success ? Json(f.pose.translation_m) : Json(nullptr)},
+                {"rotation_error_deg", f.pose.success ? Json(f.pose.rotation_deg) : Json(nullptr)},
+                {"translation_error_m", f.pose.success ? Json(f.pose.translation_m) : Json(nullptr)},
                 {"inliers", f.pose.inliers},
                 {"truth_inliers", f.truth_inliers},
                 {"coord_median_error_m", f.coord_median_error_m}};
@@ -196,8 +199,8 @@ int cmd_eval(int argc, char** argv) {
       save_json_file(base.string() + ".json", j);
     };
   EvaluationRun run = evaluate_model(scene, model, eo, [&](int done, int) { bar.update(done); }, {}, dump);
-  if (dump) std::printf("wrote %zu frames' coordinates to %s\n", run.frames.size(), dump_dir.c_str());
   bar.finish();
+  if (dump) std::printf("wrote %zu frames' coordinates to %s\n", run.frames.size(), dump_dir.c_str());
   std::printf("%s", format_summary_table({run.summary}).c_str());
   std::printf("\nscene coordinates (Table 4), %lld pixels compared:", static_cast<long long>(run.coordinates.compared));
   for (size_t k = 0; k < run.coordinates.thresholds_m.size(); ++k)
@@ -207,19 +210,20 @@ int cmd_eval(int argc, char** argv) {
   for (const auto& f : run.frames) net_ms.push_back(f.network_ms);
   std::printf("\nmedian per-frame coordinate error %.1f cm; network %.1f ms per frame, median (%s)\n",
               100 * run.median_coord_error_m, median(net_ms), model.device().c_str());
-  // Is the pose limited by the search or by the coordinates? Score the ground-truth pose like a hypothesis.
-  int truth_beaten = 0, solved = 0;
+  // Is the pose limited by the search or by the coordinates? Score the ground-truth pose like a hypothesis:
+  // where a pose outside the thresholds has more inliers than the true one, no search would have done better.
+  int truth_beaten = 0, wrong = 0;
   std::vector<double> truth_inliers;
   for (const auto& f : run.frames) {
     truth_inliers.push_back(f.truth_inliers);
-    if (!f.pose.success) continue;
-    ++solved;
+    if (!f.pose.success || f.pose.within) continue;
+    ++wrong;
     if (f.pose.inliers > f.truth_inliers) ++truth_beaten;
   }
   if (!run.frames.empty())
-    std::printf("ground-truth pose: median %.0f inliers; the estimate has more on %d of %d solved frames (there the "
-                "coordinates favour a wrong pose)\n",
-                median(truth_inliers), truth_beaten, solved);
+    std::printf("ground-truth pose: median %.0f inliers; of the %d solved frames outside the thresholds, %d have an "
+                "estimate with more inliers than the ground truth (there the coordinates, not the search, fail)\n",
+                median(truth_inliers), wrong, truth_beaten);
   std::vector<FrameEvaluation> poses;
   for (const auto& f : run.frames) poses.push_back(f.pose);
   if (!args.get("out").empty()) {

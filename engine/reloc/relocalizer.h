@@ -36,15 +36,16 @@ struct EvaluationOptions {
   std::vector<double> coordinate_thresholds_m = {0.05, 0.10};  // Table 4 distances
   int max_frames = 0;                // 0 = every test frame; else this many, evenly spaced
   uint64_t seed = 1;                 // solver seed of frame i is derive(seed, i)
-  bool keep_coords = false;          // keep each frame's predicted and ground-truth coordinates (Studio)
+  bool keep_coords = false;          // keep each frame's predicted and ground-truth coordinates in the result
   void check() const;
 };
 
 struct EvaluatedFrame {
   FrameEvaluation pose;
   double coord_median_error_m = 0;   // median over pixels with valid ground truth and prediction
-  // Inliers (within tau) of the ground-truth pose among the solver's correspondences: when the estimate has
-  // more (pose.inliers), the network's errors favour a wrong pose and no RANSAC search could recover it.
+  // Inliers (within tau) of the ground-truth pose among the solver's correspondences. When an estimate
+  // outside the thresholds has more (pose.inliers), the coordinates favour that pose over the true one and
+  // no RANSAC search would have found the true one.
   int truth_inliers = 0;
   double network_ms = 0;
   cv::Mat predicted;                 // only with keep_coords

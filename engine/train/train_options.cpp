@@ -18,8 +18,9 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     // BatchNorm, at 64x48 (the solver still gets 40 x 40 correspondences in original pixel units), many
     // small images per step rather than few large ones, a short warm-up and a cosine decay from a high rate,
     // two replicas of one LibTorch thread each (data parallel: intra-op threads do not scale at this size),
-    // one loader thread, and augmentation ranges narrower than the paper's (they fit faster and still cover
-    // the viewpoint changes of the test paths). 12 to 15 minutes on the two cores (docs/benchmarks.md).
+    // one loader thread, 2D ranges and 3D rotations narrower than the paper's (they fit faster), a wider 3D
+    // translation (0.6 m against 0.2 m: the test paths lie about 0.5 m from the training paths) and sub-pixel
+    // 2D labels. 12 to 15 minutes on the two cores (docs/benchmarks.md).
     o.preset = "cpu";
     o.width = 0.5;
     o.batch_norm = true;

@@ -188,6 +188,18 @@ TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
     if (count > 0) ++with_inliers;
   }
   EXPECT_GT(with_inliers, 0);  // the count above is not trivially zero
+  // Without keep_coords (as `scr eval --dump` runs) the sink still gets the images; the result holds none.
+  eo.keep_coords = false;
+  size_t calls = 0;
+  EvaluationRun lean = evaluate_model(sc, m, eo, {}, {}, [&](const EvaluatedFrame& e, const cv::Mat& p, const cv::Mat& t) {
+    EXPECT_TRUE(e.predicted.empty());
+    ASSERT_LT(calls, sunk.size());
+    EXPECT_EQ(cv::norm(p, sunk[calls], cv::NORM_INF), 0.0);
+    EXPECT_EQ(t.size(), p.size());
+    ++calls;
+  });
+  EXPECT_EQ(calls, lean.frames.size());
+  EXPECT_EQ(calls, run.frames.size());
 }
 
 TEST(train, checkpoint_resume_continues_at_the_same_step) {
