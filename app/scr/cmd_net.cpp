@@ -171,31 +171,22 @@ int cmd_eval(int argc, char** argv) {
   const fs::path dump_dir = args.get("dump");
   if (!dump_dir.empty())
     dump = [&](const EvaluatedFrame& f, const cv::Mat& predicted, const cv::Mat& truth) {
-      auto rigid_json = [](const Rigid3& t) {
-        Json rows = Json::array();
-        const Eigen::Matrix4d m = t.matrix();
-        for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-        return rows;
-      };
       const FrameId id = FrameId::parse(f.pose.frame);
       const fs::path base = dump_dir / id.sequence / id.stem();
       fs::create_directories(base.parent_path());
       write_npy(base.string() + ".pred.npy", predicted);
       write_npy(base.string() + ".gt.npy", truth);
-      auto camera_json = [](const PinholeCamera& c) {
-        return Json{{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}};
-      };
       Json j = {{"frame", f.pose.frame},
-                {"camera", camera_json(f.coords_camera)},
-                {"image_camera", camera_json(scene.full_camera(id))},
-                {"world_from_cam_gt", rigid_json(f.pose.world_from_cam_gt)},
+                {"camera", camera_to_json(f.coords_camera)},
+                {"image_camera", camera_to_json(scene.full_camera(id))},
+                {"world_from_cam_gt", rigid_to_json(f.pose.world_from_cam_gt)},
                 {"success", f.pose.success},
                 {"rotation_error_deg", f.pose.success ? Json(f.pose.rotation_deg) : Json(nullptr)},
                 {"translation_error_m", f.pose.success ? Json(f.pose.translation_m) : Json(nullptr)},
                 {"inliers", f.pose.inliers},
                 {"truth_inliers", f.truth_inliers},
                 {"coord_median_error_m", f.coord_median_error_m}};
-      if (f.pose.success) j["world_from_cam_est"] = rigid_json(f.pose.world_from_cam_est);
+      if (f.pose.success) j["world_from_cam_est"] = rigid_to_json(f.pose.world_from_cam_est);
       save_json_file(base.string() + ".json", j);
     };
   EvaluationRun run = evaluate_model(scene, model, eo, [&](int done, int) { bar.update(done); }, {}, dump);

@@ -4,11 +4,19 @@
 #include "core/options.h"
 
 namespace scr {
-namespace {
 
 Json camera_to_json(const PinholeCamera& c) {
   return {{"width", c.width}, {"height", c.height}, {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}};
 }
+
+Json rigid_to_json(const Rigid3& transform) {
+  const Eigen::Matrix4d m = transform.matrix();
+  Json rows = Json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+  return rows;
+}
+
+namespace {
 
 PinholeCamera camera_from_json(const Json& j, PinholeCamera c, const std::string& where) {
   if (!j.is_object()) fail(where, "camera must be an object {width, height, fx, fy, cx, cy}");
@@ -70,10 +78,7 @@ Json SceneConfig::to_json() const {
   j["registration"] = to_string(registration);
   j["color"] = camera_to_json(color);
   j["depth"] = camera_to_json(depth);
-  Eigen::Matrix4d m = color_from_depth.matrix();
-  Json rows = Json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-  j["color_from_depth"] = rows;
+  j["color_from_depth"] = rigid_to_json(color_from_depth);
   j["depth_unit_m"] = depth_unit_m;
   j["color_extension"] = color_extension;
   j["description"] = description;

@@ -34,6 +34,11 @@ Registration registration_from_string(const std::string& s);  // "calibrated" | 
 // p_color = color_from_depth * p_depth, metres.
 Rigid3 kinect_color_from_depth();
 
+// JSON forms shared with other writers (scr eval --dump): a camera as {width, height, fx, fy, cx, cy}; a
+// rigid transform as its 4x4 matrix, an array of 4 rows.
+Json camera_to_json(const PinholeCamera& camera);
+Json rigid_to_json(const Rigid3& transform);
+
 struct SceneConfig {
   Registration registration = Registration::kCalibrated;
   PinholeCamera color = PinholeCamera::seven_scenes_color();  // colour camera (image size included)

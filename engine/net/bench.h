@@ -23,7 +23,8 @@ TimingStats time_train_step(double width, bool batch_norm, int width_px, int hei
 // Parameters of CoordNet at a width, and of the patch network.
 int64_t coord_net_parameters(double width);
 int64_t patch_net_parameters();
-// Intra-op threads LibTorch uses (set_threads > 0 changes it first).
+// Sets LibTorch's intra-op threads to set_threads (0: all hardware threads), configures the CPU runtime for
+// the new pool (net::configure_cpu_runtime) and returns the count in effect. The trainer uses it too.
 int torch_threads(int set_threads = 0);
 
 }  // namespace scr

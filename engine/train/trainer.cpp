@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/rng.h"
+#include "net/bench.h"
 #include "net/model_impl.h"
 #include "reloc/relocalizer.h"
 #include "train/training_session.h"
@@ -177,8 +178,7 @@ void TrainingSession::publish(std::shared_ptr<const TrainSnapshot> s) {
 void TrainingSession::run(Job& job) {
   const TrainOptions& o = request_.options;
   const fs::path& out = request_.out_dir;
-  torch::set_num_threads(o.torch_threads > 0 ? o.torch_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  net::configure_cpu_runtime();  // denormals (this thread and the intra-op pool), allocator (net/model_impl.h)
+  torch_threads(o.torch_threads);  // and denormals (this thread and the pool), allocator (net/model_impl.h)
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) fail(out.string(), "cannot create model folder (" + ec.message() + ")");
