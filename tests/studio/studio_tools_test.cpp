@@ -105,7 +105,8 @@ TEST(studio, augment_lab_preview_is_the_engines_and_follows_the_sliders) {
   const Shot large = shoot(tmp, "large", base + "--aug scale_min=1.8 --aug scale_max=2.0");
   ASSERT_FALSE(small.image.empty());
   ASSERT_FALSE(large.image.empty());
-  AugmentOptions o_small, o_large;
+  // The lab starts from the training panel's options (the cpu preset's); the flags change the scale only.
+  AugmentOptions o_small = TrainOptions::preset_options("cpu").augmentation, o_large = o_small;
   o_small.scale_min = 0.6;
   o_small.scale_max = 0.65;
   o_large.scale_min = 1.8;
@@ -156,7 +157,7 @@ TEST(studio, augment_lab_preview_is_the_engines_and_follows_the_sliders) {
   std::set<std::string> modes;
   for (int k = 0; k < 8; ++k) {
     Rng rng(ui::preview_sample_seed(1, k));
-    const std::string mode = to_string(sample_augment_params(AugmentOptions{}, rng).mode);
+    const std::string mode = to_string(sample_augment_params(TrainOptions::preset_options("cpu").augmentation, rng).mode);
     EXPECT_EQ(mix.state["augment"]["samples"][k]["mode"], mode) << "sample " << k;
     modes.insert(mode);
   }
