@@ -41,6 +41,7 @@ int cmd_train(int argc, char** argv) {
       .option("width", "X", "network width multiplier (1 = the paper's)")
       .option("input", "WxH", "network input resolution")
       .option("batch-norm", "0|1", "BatchNorm after each layer (not in the paper)")
+      .option("ray-angle-weight", "X", "add X times the mean ray angle error in input pixels to the loss (metres per pixel; 0 = eq. 1 only, the paper's; docs/training.md)")
       .option("workers", "N", "data / augmentation threads")
       .option("threads", "N", "LibTorch intra-op threads (0 = default)")
       .option("replicas", "N", "CPU data parallel: network copies, one thread each, sharing the batch (1 = none)")
@@ -72,6 +73,7 @@ int cmd_train(int argc, char** argv) {
   if (args.has("lr")) o.learning_rate = args.get_double("lr");
   if (args.has("width")) o.width = args.get_double("width");
   if (args.has("batch-norm")) o.batch_norm = args.get_int("batch-norm") != 0;
+  if (args.has("ray-angle-weight")) o.ray_angle_weight = args.get_double("ray-angle-weight");
   if (args.has("input")) std::tie(o.input_width, o.input_height) = args.get_size("input");
   if (args.has("workers")) o.workers = args.get_int("workers");
   if (args.has("threads")) o.torch_threads = args.get_int("threads");
@@ -111,7 +113,11 @@ int cmd_train(int argc, char** argv) {
         break;
       case TrainEvent::Kind::kStep:
         if (!bar) bar = std::make_unique<ProgressBar>("train", ev->total_steps);
-        std::snprintf(extra, sizeof extra, "loss %.4f m  lr %.2g  epoch %.1f", ev->loss, ev->learning_rate, ev->epoch);
+        if (ev->ray_angle_px > 0)  // the ray angle term is on (ray_angle_weight > 0)
+          std::snprintf(extra, sizeof extra, "loss %.4f m  ray %.2f px  lr %.2g  epoch %.1f", ev->loss, ev->ray_angle_px,
+                        ev->learning_rate, ev->epoch);
+        else
+          std::snprintf(extra, sizeof extra, "loss %.4f m  lr %.2g  epoch %.1f", ev->loss, ev->learning_rate, ev->epoch);
         bar->set_rate(ev->steps_per_s);
         bar->update(ev->step, extra);
         break;

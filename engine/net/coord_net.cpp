@@ -111,6 +111,16 @@ torch::Tensor masked_euclidean_loss(const torch::Tensor& pred, const torch::Tens
   return (dist * mask).sum() / valid;
 }
 
+torch::Tensor masked_ray_angle_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
+                                    const torch::Tensor& centres, const torch::Tensor& focal_px) {
+  const torch::Tensor c = centres.view({-1, 3, 1, 1});
+  // Unit rays; the epsilon keeps a prediction on the camera centre finite (its ray is then arbitrary).
+  auto unit = [](const torch::Tensor& v) { return v / torch::sqrt(v.pow(2).sum(1, /*keepdim=*/true) + 1e-12); };
+  const torch::Tensor chord = torch::sqrt((unit(pred - c) - unit(target - c)).pow(2).sum(1, /*keepdim=*/true) + 1e-12);
+  const torch::Tensor valid = mask.sum().clamp_min(1.0);
+  return (chord * focal_px.view({-1, 1, 1, 1}) * mask).sum() / valid;
+}
+
 int64_t parameter_count(const torch::nn::Module& module) {
   int64_t n = 0;
   for (const auto& p : module.parameters()) n += p.numel();

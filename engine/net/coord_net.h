@@ -4,7 +4,7 @@
 //    scene coordinate image at the input's resolution;
 //  - PatchNet: a DSAC-style patch-based Coordinate CNN (42x42 patch -> one coordinate), only for the
 //    runtime comparison of the paper's Table 3;
-//  - masked_euclidean_loss: the paper's eq. 1.
+//  - masked_euclidean_loss: the paper's eq. 1; masked_ray_angle_loss: an optional term in training pixels.
 #pragma once
 
 #include <torch/torch.h>
@@ -56,6 +56,14 @@ TORCH_MODULE(PatchNet);
 // Mean over valid pixels of ||pred - target||_2 (eq. 1). pred, target: B x 3 x H x W; mask: B x 1 x H x W
 // (1 valid, 0 invalid). Invalid pixels contribute no gradient (target NaNs must be zeroed by the caller).
 torch::Tensor masked_euclidean_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask);
+
+// Mean over valid pixels of focal_px * || u(pred - centre) - u(target - centre) ||_2, u(v) = v / ||v||: the
+// chord between the rays from the sample's camera centre to the predicted and to the true coordinate, in
+// pixels of a camera of that focal length (for small errors the reprojection error under the true pose;
+// errors along the ray cost nothing; a point behind the camera costs at most 2 focal_px). Not in the paper
+// (DSAC++ trains on the reprojection error). centres: B x 3 in the coordinates' frame; focal_px: B.
+torch::Tensor masked_ray_angle_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
+                                    const torch::Tensor& centres, const torch::Tensor& focal_px);
 
 // Number of trainable parameters.
 int64_t parameter_count(const torch::nn::Module& module);

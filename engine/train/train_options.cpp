@@ -67,6 +67,7 @@ void TrainOptions::check() const {
   check_range("batch_size", batch_size, 1, 4096);
   check_range("epochs", epochs, 1e-3, 1e9);
   check_range("max_steps", max_steps, 0, 2000000000);
+  check_range("ray_angle_weight", ray_angle_weight, 0.0, 100.0);
   augmentation.check();
   check_range("workers", workers, 1, 256);
   check_range("prefetch", prefetch, 1, 1024);
@@ -97,6 +98,7 @@ Json TrainOptions::to_json() const {
           {"lr_decay_epochs", lr_decay_epochs}, {"lr_min_factor", lr_min_factor},
           {"warmup_steps", warmup_steps}, {"batch_size", batch_size},
           {"epochs", epochs},           {"max_steps", max_steps},
+          {"ray_angle_weight", ray_angle_weight},
           {"augment", augment},         {"augmentation", augmentation.to_json()},
           {"workers", workers},         {"prefetch", prefetch},
           {"torch_threads", torch_threads}, {"replicas", replicas},
@@ -128,6 +130,7 @@ void TrainOptions::merge_json(const Json& j, const std::string& where) {
   json_get(j, "batch_size", batch_size, where);
   json_get(j, "epochs", epochs, where);
   json_get(j, "max_steps", max_steps, where);
+  json_get(j, "ray_angle_weight", ray_angle_weight, where);
   json_get(j, "augment", augment, where);
   if (j.contains("augmentation")) {
     // Over the options so far (the preset's), like every other key: a config naming one range keeps the rest.

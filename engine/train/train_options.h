@@ -33,6 +33,11 @@ struct TrainOptions {
   int batch_size = 16;              // paper 16
   double epochs = 800;              // run length; an epoch is one pass over the training frames; paper 800
   int max_steps = 0;                // if > 0, the run length in steps instead of epochs
+  // Loss: the paper's eq. 1 (mean Euclidean distance, metres) plus ray_angle_weight times the mean ray
+  // angle error in pixels of the training input (net::masked_ray_angle_loss: about the reprojection error
+  // under the sample's true pose; blind to errors along the viewing ray, which the solver is blind to too).
+  // Metres per pixel; 0 = eq. 1 alone (paper).
+  double ray_angle_weight = 0.0;
   // Data.
   bool augment = true;              // false: the paper's "noaug" ablation
   AugmentOptions augmentation;      // ranges and mix (paper defaults)

@@ -25,6 +25,8 @@ using Clock = std::chrono::steady_clock;
 
 struct Batch {
   std::vector<cv::Mat> colors, coords;
+  std::vector<Eigen::Vector3d> centres;  // each sample's camera centre in the world (after its augmentation)
+  std::vector<double> focals;            // each sample's focal length fx, pixels of the training input
 };
 
 // Prepares batches in worker threads: batch `s` holds the frames of positions [s B, (s + 1) B) of the
@@ -83,14 +85,14 @@ class BatchLoader {
       try {
         for (int j = 0; j < o_.batch_size; ++j) {
           const Frame& f = frames_[frame_at(step * o_.batch_size + j)];
-          if (o_.augment) {
-            Frame a = augment(f, o_.augmentation, Rng::derive(Rng::derive(o_.seed, static_cast<uint64_t>(step)), j));
-            b.colors.push_back(a.color);
-            b.coords.push_back(a.coords);
-          } else {
-            b.colors.push_back(f.color);
-            b.coords.push_back(f.coords);
-          }
+          // The 2D warp keeps the camera centre (it is a change of intrinsics and a roll); the 3D one moves it.
+          const Frame a = o_.augment
+                              ? augment(f, o_.augmentation, Rng::derive(Rng::derive(o_.seed, static_cast<uint64_t>(step)), j))
+                              : f;
+          b.colors.push_back(a.color);
+          b.coords.push_back(a.coords);
+          b.centres.push_back(a.world_from_cam.translation);
+          b.focals.push_back(a.camera.fx);
         }
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(m_);
@@ -324,19 +326,37 @@ void TrainingSession::run(Job& job) {
       for (size_t i = 0; i < params.size(); ++i) cp[i].copy_(params[i]);
   };
   sync_copies();
+  // The training loss: eq. 1, plus the ray angle term when its weight is not 0 (TrainOptions). The parts'
+  // values are kept apart for the log: `loss` stays eq. 1 in metres whatever the weight.
+  struct LossParts {
+    double euclidean_m = 0, ray_angle_px = 0;
+  };
+  auto loss_of = [&](const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
+                     const torch::Tensor& centres, const torch::Tensor& focals, double weight, LossParts& parts) {
+    torch::Tensor loss = net::masked_euclidean_loss(pred, target, mask);
+    parts.euclidean_m = weight * loss.item<double>();
+    if (o.ray_angle_weight > 0) {
+      torch::Tensor angle = net::masked_ray_angle_loss(pred, target, mask, centres, focals);
+      parts.ray_angle_px = weight * angle.item<double>();
+      loss = loss + o.ray_angle_weight * angle;
+    }
+    return loss * weight;
+  };
   // Forward and backward of the whole batch; the gradient is that of the mean over all valid pixels.
-  auto forward_backward = [&](const torch::Tensor& x, const torch::Tensor& target, const torch::Tensor& mask) {
+  auto forward_backward = [&](const torch::Tensor& x, const torch::Tensor& target, const torch::Tensor& mask,
+                              const torch::Tensor& centres, const torch::Tensor& focals) {
+    LossParts total;
     if (copies.empty()) {
-      torch::Tensor loss = net::masked_euclidean_loss(impl.net->forward(x), target, mask);
-      loss.backward();
-      return loss.item<double>();
+      loss_of(impl.net->forward(x), target, mask, centres, focals, 1.0, total).backward();
+      return total;
     }
     const int64_t n = static_cast<int64_t>(copies.size()) + 1;
     // tensor_split: n shares whose sizes differ by at most one (chunk could leave a share of one image
     // or fewer shares than replicas); TrainOptions::check() bounds the smallest one.
     const auto xs = x.tensor_split(n, 0), ts = target.tensor_split(n, 0), ms = mask.tensor_split(n, 0);
+    const auto cs = centres.tensor_split(n, 0), fs = focals.tensor_split(n, 0);
     const double valid_total = std::max(1.0, mask.sum().item<double>());
-    std::vector<double> parts(xs.size(), 0.0);
+    std::vector<LossParts> parts(xs.size());
     std::vector<std::exception_ptr> errors(xs.size());
     auto run_share = [&](size_t i) {
       try {
@@ -344,11 +364,9 @@ void TrainingSession::run(Job& job) {
         // The model's gradients were zeroed by Adam; a copy's still hold the last step's.
         if (i > 0)
           for (auto& p : copy_params[i - 1]) p.mutable_grad() = torch::Tensor();
-        // masked_euclidean_loss is the mean over the share's valid pixels: weigh it by the share's part.
+        // The loss is a mean over the share's valid pixels: weigh it by the share's part.
         const double w = std::max(1.0, ms[i].sum().item<double>()) / valid_total;
-        torch::Tensor loss = net::masked_euclidean_loss(m->forward(xs[i]), ts[i], ms[i]) * w;
-        loss.backward();
-        parts[i] = loss.item<double>();
+        loss_of(m->forward(xs[i]), ts[i], ms[i], cs[i], fs[i], w, parts[i]).backward();
       } catch (...) {
         errors[i] = std::current_exception();
       }
@@ -363,13 +381,17 @@ void TrainingSession::run(Job& job) {
     for (size_t k = 1; k < xs.size(); ++k)
       for (size_t i = 0; i < params.size(); ++i)
         if (copy_params[k - 1][i].grad().defined()) params[i].mutable_grad().add_(copy_params[k - 1][i].grad());
-    return std::accumulate(parts.begin(), parts.end(), 0.0);
+    for (const LossParts& p : parts) {
+      total.euclidean_m += p.euclidean_m;
+      total.ray_angle_px += p.ray_angle_px;
+    }
+    return total;
   };
 
   BatchLoader loader(frames, o, step);
   const int64_t first_step = step;
   auto t0 = Clock::now();
-  double loss_sum = 0;
+  double loss_sum = 0, angle_sum = 0;
   int loss_n = 0;
   const fs::path metrics = out / "metrics.jsonl";
   impl.net->train();
@@ -384,17 +406,28 @@ void TrainingSession::run(Job& job) {
     net::coords_to_tensor(b.coords, impl.config.centre, target, mask);
     target = target.to(impl.device);
     mask = mask.to(impl.device);
-    double loss_value;
+    torch::Tensor centres = torch::empty({static_cast<int64_t>(b.centres.size()), 3});
+    torch::Tensor focals = torch::empty({static_cast<int64_t>(b.focals.size())});
+    for (size_t i = 0; i < b.centres.size(); ++i) {
+      const Eigen::Vector3d c = b.centres[i] - impl.config.centre;  // the network's frame (target's)
+      for (int k = 0; k < 3; ++k) centres[i][k] = c[k];
+      focals[i] = b.focals[i];
+    }
+    centres = centres.to(impl.device);
+    focals = focals.to(impl.device);
+    LossParts loss_parts;
     {
       std::lock_guard<std::mutex> lock(impl.mutex);
       adam->zero_grad();
-      loss_value = forward_backward(x, target, mask);
+      loss_parts = forward_backward(x, target, mask, centres, focals);
       adam->step();
       sync_copies();
     }
+    const double loss_value = loss_parts.euclidean_m + o.ray_angle_weight * loss_parts.ray_angle_px;
     if (!std::isfinite(loss_value)) fail(out.string(), "training diverged (loss is " + std::to_string(loss_value) + ") at step " + std::to_string(step));
     ++step;
-    loss_sum += loss_value;
+    loss_sum += loss_parts.euclidean_m;
+    angle_sum += loss_parts.ray_angle_px;
     ++loss_n;
     double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     double rate = (step - first_step) / std::max(1e-9, elapsed);
@@ -406,14 +439,17 @@ void TrainingSession::run(Job& job) {
       ev.total_steps = total;
       ev.epoch = epoch;
       ev.loss = loss_sum / loss_n;
+      ev.ray_angle_px = angle_sum / loss_n;
       ev.learning_rate = lr;
       ev.steps_per_s = rate;
       ev.elapsed_s = elapsed;
       ev.eta_s = (total - step) / std::max(1e-9, rate);
-      append_line(metrics, {{"step", step}, {"epoch", epoch}, {"loss", ev.loss}, {"lr", lr}, {"steps_per_s", rate},
-                            {"elapsed_s", elapsed}});
+      Json line = {{"step", step}, {"epoch", epoch}, {"loss", ev.loss}, {"lr", lr}, {"steps_per_s", rate},
+                   {"elapsed_s", elapsed}};
+      if (o.ray_angle_weight > 0) line["ray_angle_px"] = ev.ray_angle_px;
+      append_line(metrics, line);
       events_.push(ev);
-      loss_sum = 0;
+      loss_sum = angle_sum = 0;
       loss_n = 0;
     }
     if (snapshot_requested_.exchange(false)) make_snapshot();

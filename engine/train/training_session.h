@@ -39,7 +39,9 @@ struct TrainEvent {
   int64_t step = 0;          // steps done
   int64_t total_steps = 0;
   double epoch = 0;
-  double loss = 0;           // mean training loss since the previous kStep event (metres)
+  double loss = 0;           // mean training loss (eq. 1, metres) since the previous kStep event
+  double ray_angle_px = 0;   // mean ray angle term (pixels of the input) over the same steps; 0 when its
+                             // weight is 0 (TrainOptions::ray_angle_weight)
   double learning_rate = 0;
   double steps_per_s = 0;
   double elapsed_s = 0;      // training time of this run (resumed runs: since the resume)

@@ -61,6 +61,42 @@ TEST(net, loss_ignores_invalid_pixels) {
   EXPECT_EQ(g.abs().sum().item<float>(), g.index({0, torch::indexing::Slice(), 1, 2}).abs().sum().item<float>());
 }
 
+TEST(net, ray_angle_loss_weighs_errors_across_the_ray_in_pixels) {
+  // Camera centre (1, 0, 0); the true point 2 m in front of it along +z, at pixel (0, 0) of a 2 x 2 image.
+  const torch::Tensor centres = torch::tensor({{1.0f, 0.0f, 0.0f}});
+  const torch::Tensor focal = torch::tensor({50.0f});
+  torch::Tensor target = torch::zeros({1, 3, 2, 2});
+  torch::Tensor mask = torch::zeros({1, 1, 2, 2});
+  target.index_put_({0, 0, 0, 0}, 1.0);
+  target.index_put_({0, 2, 0, 0}, 2.0);
+  mask.index_put_({0, 0, 0, 0}, 1.0);
+  target.index_put_({0, 0, 1, 1}, 7.0);  // an invalid pixel, far from the prediction below
+  auto loss_at = [&](float dx, float dz, torch::Tensor* grad = nullptr) {
+    torch::Tensor pred = target.clone();
+    pred.index_put_({0, 0, 0, 0}, 1.0f + dx);
+    pred.index_put_({0, 2, 0, 0}, 2.0f + dz);
+    pred.index_put_({0, 0, 1, 1}, -3.0f);
+    pred.requires_grad_(true);
+    torch::Tensor loss = net::masked_ray_angle_loss(pred, target, mask, centres, focal);
+    if (grad) {
+      loss.backward();
+      *grad = pred.grad();
+    }
+    return loss.item<double>();
+  };
+  // Along the ray: no cost (the solver cannot see it either). Across: the chord of the angle times the focal
+  // length, about f * dx / z pixels.
+  EXPECT_NEAR(loss_at(0.0f, 0.5f), 0.0, 1e-3);
+  const double angle = std::atan2(0.1, 2.0);
+  EXPECT_NEAR(loss_at(0.1f, 0.0f), 50.0 * 2.0 * std::sin(angle / 2.0), 1e-3);
+  // The same lateral offset nearer the camera is a wider angle (the reprojection error grows as 1 / depth).
+  torch::Tensor g;
+  loss_at(0.1f, -1.0f, &g);
+  EXPECT_GT(loss_at(0.1f, -1.0f), 1.9 * loss_at(0.1f, 0.0f));
+  EXPECT_EQ(g.index({0, torch::indexing::Slice(), 1, 1}).abs().sum().item<float>(), 0.0f);  // invalid: no gradient
+  EXPECT_GT(g.index({0, 0, 0, 0}).item<float>(), 0.0f);  // pulls x back towards the ray
+}
+
 TEST(net, model_save_load_round_trip_and_bad_folders) {
   test::TempDir dir;
   ModelConfig c;

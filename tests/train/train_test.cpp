@@ -245,7 +245,8 @@ TEST(train, checkpoint_resume_continues_at_the_same_step) {
 TEST(train, replicas_take_the_same_steps_as_one_network) {
   test::TempDir dir;
   fs::path scene = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
-  auto train = [&](int replicas, int steps, const std::string& name) {
+  auto train = [&](int replicas, int steps, const std::string& name, double ray_angle_weight = 0.0,
+                   std::vector<TrainEvent>* events_out = nullptr) {
     TrainRequest req;
     req.scene_dir = scene;
     req.options = tiny_options();
@@ -256,10 +257,12 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
     req.options.warmup_steps = 0;
     req.options.replicas = replicas;
     req.options.torch_threads = 1;
+    req.options.ray_angle_weight = ray_angle_weight;
     req.out_dir = dir.path() / name;
     TrainingSession s(req);
     auto events = run_session(s);
     EXPECT_EQ(events.back().kind, TrainEvent::Kind::kFinished) << events.back().message;
+    if (events_out) *events_out = events;
     return Model::load(req.out_dir, "cpu");
   };
   Model init = train(1, 1, "init");  // one step: close to the initialisation
@@ -275,6 +278,24 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
               moved, differ);
   EXPECT_GT(moved, 0.01);
   EXPECT_LT(differ, 1e-3 * moved);
+  // The same with the ray angle term in the loss (each sample's camera centre travels with its share; the
+  // tiny runs augment, so 3D samples have centres of their own): it changes the steps, equally for both.
+  std::vector<TrainEvent> ray_events;
+  Model ray_one = train(1, 6, "ray-one", 0.5, &ray_events);
+  Model ray_two = train(2, 6, "ray-two", 0.5);
+  cv::Mat r1 = ray_one.predict(f.color), r2 = ray_two.predict(f.color);
+  std::printf("replicas with the ray angle term: differ by up to %.2e m; without the term by %.4f m\n",
+              cv::norm(r2, r1, cv::NORM_INF), cv::norm(r1, p1, cv::NORM_INF));
+  EXPECT_GT(cv::norm(r1, p1, cv::NORM_INF), 1e-2 * moved);
+  EXPECT_LT(cv::norm(r2, r1, cv::NORM_INF), 1e-3 * moved);
+  int logged = 0;
+  for (const TrainEvent& e : ray_events)
+    if (e.kind == TrainEvent::Kind::kStep) {
+      EXPECT_GT(e.ray_angle_px, 0.0);
+      EXPECT_GT(e.loss, 0.0);
+      ++logged;
+    }
+  EXPECT_GT(logged, 0);
   // More replicas than images in a batch is an options error, and so is a share of one image with
   // BatchNorm where the deepest layers are 1x1 (64x48).
   TrainOptions bad = tiny_options();
