@@ -38,6 +38,10 @@ struct TrainOptions {
   // under the sample's true pose; blind to errors along the viewing ray, which the solver is blind to too).
   // Metres per pixel; 0 = eq. 1 alone (paper).
   double ray_angle_weight = 0.0;
+  // Start from this model folder's weights, BatchNorm statistics and scene centre instead of a fresh network
+  // (a new run: step 0, fresh Adam, this schedule); its width and batch_norm must match these, its input size
+  // need not (fine-tuning at another resolution). "" = a fresh network.
+  std::string init_model;
   // Data.
   bool augment = true;              // false: the paper's "noaug" ablation
   AugmentOptions augmentation;      // ranges and mix (paper defaults)

@@ -241,13 +241,25 @@ void TrainingSession::run(Job& job) {
     message("resumed from " + checkpoint.string() + " at step " + std::to_string(step));
   } else {
     if (request_.resume) message("no checkpoint in " + out.string() + ": starting a new run");
-    ModelConfig mc;
-    mc.width = o.width;
-    mc.batch_norm = o.batch_norm;
-    mc.input_width = o.input_width;
-    mc.input_height = o.input_height;
-    mc.centre = mean_coordinate(frames);
-    model = Model::create(mc, o.device, o.seed);
+    if (!o.init_model.empty()) {
+      model = Model::load(o.init_model, o.device);  // errors name the folder's files
+      const ModelConfig& ic = model.config();
+      if (ic.width != o.width || ic.batch_norm != o.batch_norm)
+        fail((fs::path(o.init_model) / "model.json").string(),
+             "init_model has width " + std::to_string(ic.width) + ", batch_norm " + (ic.batch_norm ? "on" : "off") +
+                 "; the options say width " + std::to_string(o.width) + ", batch_norm " + (o.batch_norm ? "on" : "off"));
+      model.impl()->config.input_width = o.input_width;  // the network is fully convolutional
+      model.impl()->config.input_height = o.input_height;
+      message("starting from " + o.init_model + " (its weights and scene centre)");
+    } else {
+      ModelConfig mc;
+      mc.width = o.width;
+      mc.batch_norm = o.batch_norm;
+      mc.input_width = o.input_width;
+      mc.input_height = o.input_height;
+      mc.centre = mean_coordinate(frames);
+      model = Model::create(mc, o.device, o.seed);
+    }
     make_adam(model);
     std::ofstream(out / "metrics.jsonl", std::ios::trunc);  // a new run starts a new log
   }

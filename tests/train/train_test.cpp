@@ -377,4 +377,54 @@ TEST(train, corrupt_or_mismatched_checkpoint_is_a_clear_error) {
   EXPECT_NE(ev.back().message.find("checkpoint.pt"), std::string::npos) << ev.back().message;
 }
 
+TEST(train, init_model_starts_from_its_weights_at_another_input_size) {
+  test::TempDir dir;
+  // The first model is trained on one scene; the second run starts from it on another scene (other seed) at
+  // another input size, so its saved scene centre says which it started from.
+  TrainRequest first;
+  first.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  first.options = tiny_options();
+  first.options.max_steps = 5;
+  first.out_dir = dir.path() / "first";
+  {
+    TrainingSession s(first);
+    ASSERT_EQ(run_session(s).back().kind, TrainEvent::Kind::kFinished);
+  }
+  const Model a = Model::load(first.out_dir, "cpu");
+  TrainRequest second;
+  second.scene_dir = test::small_synthetic_scene("room", 96, 72, 8, 4, 13);
+  second.options = tiny_options();
+  second.options.input_width = 96;
+  second.options.input_height = 72;
+  second.options.max_steps = 3;
+  second.options.init_model = first.out_dir.string();
+  second.out_dir = dir.path() / "second";
+  {
+    TrainingSession s(second);
+    auto ev = run_session(s);
+    ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFinished) << ev.back().message;
+  }
+  const Model b = Model::load(second.out_dir, "cpu");
+  EXPECT_EQ(b.config().input_width, 96);
+  EXPECT_EQ(b.config().input_height, 72);
+  EXPECT_EQ(b.config().centre, a.config().centre);
+  TrainRequest fresh = second;
+  fresh.options.init_model.clear();
+  fresh.out_dir = dir.path() / "fresh";
+  {
+    TrainingSession s(fresh);
+    ASSERT_EQ(run_session(s).back().kind, TrainEvent::Kind::kFinished);
+  }
+  EXPECT_NE(Model::load(fresh.out_dir, "cpu").config().centre, a.config().centre);  // the check above can fail
+  // Another width than the init model's is a clear error naming its model.json.
+  TrainRequest wider = second;
+  wider.options.width = 0.5;
+  wider.out_dir = dir.path() / "wider";
+  TrainingSession s(wider);
+  auto ev = run_session(s);
+  ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFailed);
+  EXPECT_NE(ev.back().message.find("model.json"), std::string::npos) << ev.back().message;
+  EXPECT_NE(ev.back().message.find("width"), std::string::npos) << ev.back().message;
+}
+
 }  // namespace scr
