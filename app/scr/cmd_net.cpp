@@ -33,7 +33,7 @@ int cmd_train(int argc, char** argv) {
       .option("config", "FILE", "training config JSON applied over the preset (keys as in the saved model.json 'train')")
       .flag("no-augment", "train without augmentation (the paper's 'noaug' ablation)")
       .flag("resume", "continue from MODEL_DIR's checkpoint (same step, schedule and optimiser state)")
-      .option("init", "MODEL_DIR", "start a new run from this model's weights and scene centre (same width and BatchNorm; the input size may differ)")
+      .option("init", "MODEL_DIR", "start a new run from this model's weights, BatchNorm statistics and scene centre (same width and BatchNorm; the input size may differ; ignored by --resume once a checkpoint exists)")
       .option("device", "NAME", "cpu | cuda | auto (cuda when available)", "auto")
       .option("steps", "N", "run length in steps (overrides epochs)")
       .option("epochs", "N", "run length in epochs")
@@ -64,10 +64,10 @@ int cmd_train(int argc, char** argv) {
   req.scene = scene_options_from(args);
   req.out_dir = args.get("out");
   req.resume = args.has("resume");
+  req.init_model = args.get("init");
   TrainOptions o = TrainOptions::preset_options(args.get("preset"));
   if (!args.get("config").empty()) o.merge_json(load_json_file(args.get("config")), args.get("config"));
   if (args.has("no-augment")) o.augment = false;
-  if (args.has("init")) o.init_model = args.get("init");
   o.device = args.get("device");
   if (args.has("steps")) o.max_steps = args.get_int("steps");
   if (args.has("epochs")) o.epochs = args.get_double("epochs"), o.max_steps = 0;

@@ -25,6 +25,13 @@ Frame apply_augment(const Frame& sample, const AugmentParams& params, const Augm
   return out;
 }
 
+SampleRayCamera sample_ray_camera(const Frame& augmented, const AugmentParams& params) {
+  SampleRayCamera c;
+  c.centre_world = augmented.world_from_cam.translation;  // the camera centre: world_from_cam * 0
+  c.focal_px = augmented.camera.fx * (params.mode == AugmentMode::k2d ? params.affine.scale : 1.0);
+  return c;
+}
+
 AugmentResult augment_with_params(const Frame& sample, const AugmentOptions& options, uint64_t seed) {
   options.check();
   Rng rng(seed);

@@ -147,6 +147,18 @@ Frame augment_3d(const Frame& sample, const Perturb3dParams& params, uint64_t no
 Frame apply_augment(const Frame& sample, const AugmentParams& params, const AugmentOptions& options = {},
                     Reproject3dStats* stats = nullptr);
 
+// Where an augmented sample's image was seen from, for losses that measure angles at the camera (the
+// trainer's ray angle term): the camera centre in the world and the focal length in pixels of the sample's
+// image. The 2D warp leaves the frame's pose and intrinsics as they were (the labels stay the source's
+// points) but is a roll, a zoom by `scale` and a shift of the principal point: the centre is unchanged and
+// the focal length is scale * fx. The 3D re-projection's frame holds the new camera's pose already.
+// `augmented` is apply_augment(sample, params, ...)'s result (for kOriginal: the sample).
+struct SampleRayCamera {
+  Eigen::Vector3d centre_world = Eigen::Vector3d::Zero();
+  double focal_px = 0.0;
+};
+SampleRayCamera sample_ray_camera(const Frame& augmented, const AugmentParams& params);
+
 // The one-sample call (the Studio's preview, a training worker): check options, Rng(seed), sample, apply.
 struct AugmentResult {
   Frame frame;

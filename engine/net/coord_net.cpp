@@ -112,8 +112,8 @@ torch::Tensor masked_euclidean_loss(const torch::Tensor& pred, const torch::Tens
 }
 
 torch::Tensor masked_ray_angle_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
-                                    const torch::Tensor& centres, const torch::Tensor& focal_px) {
-  const torch::Tensor c = centres.view({-1, 3, 1, 1});
+                                    const torch::Tensor& cam_centres, const torch::Tensor& focal_px) {
+  const torch::Tensor c = cam_centres.view({-1, 3, 1, 1});
   // Unit rays; the epsilon keeps a prediction on the camera centre finite (its ray is then arbitrary).
   auto unit = [](const torch::Tensor& v) { return v / torch::sqrt(v.pow(2).sum(1, /*keepdim=*/true) + 1e-12); };
   const torch::Tensor chord = torch::sqrt((unit(pred - c) - unit(target - c)).pow(2).sum(1, /*keepdim=*/true) + 1e-12);

@@ -57,13 +57,14 @@ TORCH_MODULE(PatchNet);
 // (1 valid, 0 invalid). Invalid pixels contribute no gradient (target NaNs must be zeroed by the caller).
 torch::Tensor masked_euclidean_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask);
 
-// Mean over valid pixels of focal_px * || u(pred - centre) - u(target - centre) ||_2, u(v) = v / ||v||: the
-// chord between the rays from the sample's camera centre to the predicted and to the true coordinate, in
-// pixels of a camera of that focal length (for small errors the reprojection error under the true pose;
-// errors along the ray cost nothing; a point behind the camera costs at most 2 focal_px). Not in the paper
-// (DSAC++ trains on the reprojection error). centres: B x 3 in the coordinates' frame; focal_px: B.
+// Mean over valid pixels of focal_px * || u(pred - cam_centre) - u(target - cam_centre) ||_2, u(v) = v / ||v||:
+// the chord between the rays from the sample's camera centre to the predicted and to the true coordinate,
+// in pixels of a camera of that focal length (for small errors the reprojection error under the true pose
+// at the image centre, up to 1 / cos^2 of the angle off the axis more towards the corners; errors along the
+// ray cost nothing; a point behind the camera costs at most 2 focal_px). Not in the paper (DSAC++ trains on
+// the reprojection error). cam_centres: B x 3 in the coordinates' frame; focal_px: B.
 torch::Tensor masked_ray_angle_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
-                                    const torch::Tensor& centres, const torch::Tensor& focal_px);
+                                    const torch::Tensor& cam_centres, const torch::Tensor& focal_px);
 
 // Number of trainable parameters.
 int64_t parameter_count(const torch::nn::Module& module);

@@ -98,7 +98,7 @@ Json TrainOptions::to_json() const {
           {"lr_decay_epochs", lr_decay_epochs}, {"lr_min_factor", lr_min_factor},
           {"warmup_steps", warmup_steps}, {"batch_size", batch_size},
           {"epochs", epochs},           {"max_steps", max_steps},
-          {"ray_angle_weight", ray_angle_weight}, {"init_model", init_model},
+          {"ray_angle_weight", ray_angle_weight},
           {"augment", augment},         {"augmentation", augmentation.to_json()},
           {"workers", workers},         {"prefetch", prefetch},
           {"torch_threads", torch_threads}, {"replicas", replicas},
@@ -131,7 +131,6 @@ void TrainOptions::merge_json(const Json& j, const std::string& where) {
   json_get(j, "epochs", epochs, where);
   json_get(j, "max_steps", max_steps, where);
   json_get(j, "ray_angle_weight", ray_angle_weight, where);
-  json_get(j, "init_model", init_model, where);
   json_get(j, "augment", augment, where);
   if (j.contains("augmentation")) {
     // Over the options so far (the preset's), like every other key: a config naming one range keeps the rest.

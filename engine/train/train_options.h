@@ -34,14 +34,10 @@ struct TrainOptions {
   double epochs = 800;              // run length; an epoch is one pass over the training frames; paper 800
   int max_steps = 0;                // if > 0, the run length in steps instead of epochs
   // Loss: the paper's eq. 1 (mean Euclidean distance, metres) plus ray_angle_weight times the mean ray
-  // angle error in pixels of the training input (net::masked_ray_angle_loss: about the reprojection error
-  // under the sample's true pose; blind to errors along the viewing ray, which the solver is blind to too).
+  // angle error in pixels of the sample's image (net::masked_ray_angle_loss, sample_ray_camera: about the
+  // reprojection error under the sample's true pose; blind to errors along the viewing ray, as the solver is).
   // Metres per pixel; 0 = eq. 1 alone (paper).
   double ray_angle_weight = 0.0;
-  // Start from this model folder's weights, BatchNorm statistics and scene centre instead of a fresh network
-  // (a new run: step 0, fresh Adam, this schedule); its width and batch_norm must match these, its input size
-  // need not (fine-tuning at another resolution). "" = a fresh network.
-  std::string init_model;
   // Data.
   bool augment = true;              // false: the paper's "noaug" ablation
   AugmentOptions augmentation;      // ranges and mix (paper defaults)

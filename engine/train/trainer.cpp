@@ -25,8 +25,8 @@ using Clock = std::chrono::steady_clock;
 
 struct Batch {
   std::vector<cv::Mat> colors, coords;
-  std::vector<Eigen::Vector3d> centres;  // each sample's camera centre in the world (after its augmentation)
-  std::vector<double> focals;            // each sample's focal length fx, pixels of the training input
+  std::vector<Eigen::Vector3d> cam_centres;  // each sample's camera centre in the world (sample_ray_camera)
+  std::vector<double> focals;                // each sample's focal length, pixels of its image
 };
 
 // Prepares batches in worker threads: batch `s` holds the frames of positions [s B, (s + 1) B) of the
@@ -85,14 +85,17 @@ class BatchLoader {
       try {
         for (int j = 0; j < o_.batch_size; ++j) {
           const Frame& f = frames_[frame_at(step * o_.batch_size + j)];
-          // The 2D warp keeps the camera centre (it is a change of intrinsics and a roll); the 3D one moves it.
-          const Frame a = o_.augment
-                              ? augment(f, o_.augmentation, Rng::derive(Rng::derive(o_.seed, static_cast<uint64_t>(step)), j))
-                              : f;
-          b.colors.push_back(a.color);
-          b.coords.push_back(a.coords);
-          b.centres.push_back(a.world_from_cam.translation);
-          b.focals.push_back(a.camera.fx);
+          AugmentResult a;  // without augmentation: the frame itself (params: kOriginal)
+          if (o_.augment)
+            a = augment_with_params(f, o_.augmentation,
+                                    Rng::derive(Rng::derive(o_.seed, static_cast<uint64_t>(step)), j));
+          else
+            a.frame = f;
+          const SampleRayCamera rc = sample_ray_camera(a.frame, a.params);
+          b.colors.push_back(a.frame.color);
+          b.coords.push_back(a.frame.coords);
+          b.cam_centres.push_back(rc.centre_world);
+          b.focals.push_back(rc.focal_px);
         }
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(m_);
@@ -221,7 +224,8 @@ void TrainingSession::run(Job& job) {
         m.impl()->net->parameters(),
         torch::optim::AdamOptions(o.learning_rate).betas({o.beta1, o.beta2}).eps(o.eps));
   };
-  if (request_.resume && fs::exists(state_file)) {
+  const bool resumed = request_.resume && fs::exists(state_file);
+  if (resumed) {
     Json state = load_json_file(state_file);
     Json saved = state.value("options", Json::object());
     for (const char* k : {"width", "batch_norm", "input_width", "input_height", "batch_size"}) {
@@ -239,18 +243,22 @@ void TrainingSession::run(Job& job) {
     }
     step = state.value("step", int64_t{0});
     message("resumed from " + checkpoint.string() + " at step " + std::to_string(step));
+    if (!request_.init_model.empty()) message("init model " + request_.init_model.string() + " ignored: resuming");
   } else {
     if (request_.resume) message("no checkpoint in " + out.string() + ": starting a new run");
-    if (!o.init_model.empty()) {
-      model = Model::load(o.init_model, o.device);  // errors name the folder's files
+    if (!request_.init_model.empty()) {
+      const fs::path& init = request_.init_model;
+      if (fs::exists(init) && fs::equivalent(init, out))
+        fail(out.string(), "the init model folder is the output folder (train into another one)");
+      model = Model::load(init, o.device);  // errors name the folder's files
       const ModelConfig& ic = model.config();
       if (ic.width != o.width || ic.batch_norm != o.batch_norm)
-        fail((fs::path(o.init_model) / "model.json").string(),
+        fail((init / "model.json").string(),
              "init_model has width " + std::to_string(ic.width) + ", batch_norm " + (ic.batch_norm ? "on" : "off") +
                  "; the options say width " + std::to_string(o.width) + ", batch_norm " + (o.batch_norm ? "on" : "off"));
       model.impl()->config.input_width = o.input_width;  // the network is fully convolutional
       model.impl()->config.input_height = o.input_height;
-      message("starting from " + o.init_model + " (its weights and scene centre)");
+      message("starting from " + init.string() + " (its weights, BatchNorm statistics and scene centre)");
     } else {
       ModelConfig mc;
       mc.width = o.width;
@@ -269,6 +277,11 @@ void TrainingSession::run(Job& job) {
           " frames, " + std::to_string(total) + " steps");
 
   Json extra = {{"train", options_json}, {"scene", scene.dir().string()}};
+  // Where the weights started (provenance, not an option): the init model's folder, kept across --resume.
+  std::string init_record = resumed || request_.init_model.empty() ? "" : fs::absolute(request_.init_model).string();
+  if (resumed && fs::exists(out / "model.json"))
+    init_record = load_json_file(out / "model.json").value("init_model", std::string());
+  if (!init_record.empty()) extra["init_model"] = init_record;
   auto save_checkpoint = [&]() {
     model.save(out, extra);
     std::ostringstream bytes;
@@ -344,11 +357,11 @@ void TrainingSession::run(Job& job) {
     double euclidean_m = 0, ray_angle_px = 0;
   };
   auto loss_of = [&](const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
-                     const torch::Tensor& centres, const torch::Tensor& focals, double weight, LossParts& parts) {
+                     const torch::Tensor& cam_centres, const torch::Tensor& focals, double weight, LossParts& parts) {
     torch::Tensor loss = net::masked_euclidean_loss(pred, target, mask);
     parts.euclidean_m = weight * loss.item<double>();
     if (o.ray_angle_weight > 0) {
-      torch::Tensor angle = net::masked_ray_angle_loss(pred, target, mask, centres, focals);
+      torch::Tensor angle = net::masked_ray_angle_loss(pred, target, mask, cam_centres, focals);
       parts.ray_angle_px = weight * angle.item<double>();
       loss = loss + o.ray_angle_weight * angle;
     }
@@ -356,17 +369,17 @@ void TrainingSession::run(Job& job) {
   };
   // Forward and backward of the whole batch; the gradient is that of the mean over all valid pixels.
   auto forward_backward = [&](const torch::Tensor& x, const torch::Tensor& target, const torch::Tensor& mask,
-                              const torch::Tensor& centres, const torch::Tensor& focals) {
+                              const torch::Tensor& cam_centres, const torch::Tensor& focals) {
     LossParts total;
     if (copies.empty()) {
-      loss_of(impl.net->forward(x), target, mask, centres, focals, 1.0, total).backward();
+      loss_of(impl.net->forward(x), target, mask, cam_centres, focals, 1.0, total).backward();
       return total;
     }
     const int64_t n = static_cast<int64_t>(copies.size()) + 1;
     // tensor_split: n shares whose sizes differ by at most one (chunk could leave a share of one image
     // or fewer shares than replicas); TrainOptions::check() bounds the smallest one.
     const auto xs = x.tensor_split(n, 0), ts = target.tensor_split(n, 0), ms = mask.tensor_split(n, 0);
-    const auto cs = centres.tensor_split(n, 0), fs = focals.tensor_split(n, 0);
+    const auto cs = cam_centres.tensor_split(n, 0), fs = focals.tensor_split(n, 0);
     const double valid_total = std::max(1.0, mask.sum().item<double>());
     std::vector<LossParts> parts(xs.size());
     std::vector<std::exception_ptr> errors(xs.size());
@@ -418,20 +431,21 @@ void TrainingSession::run(Job& job) {
     net::coords_to_tensor(b.coords, impl.config.centre, target, mask);
     target = target.to(impl.device);
     mask = mask.to(impl.device);
-    torch::Tensor centres = torch::empty({static_cast<int64_t>(b.centres.size()), 3});
+    // Camera centres in the network's frame (the target's: world minus the scene centre).
+    torch::Tensor cam_centres = torch::empty({static_cast<int64_t>(b.cam_centres.size()), 3});
     torch::Tensor focals = torch::empty({static_cast<int64_t>(b.focals.size())});
-    for (size_t i = 0; i < b.centres.size(); ++i) {
-      const Eigen::Vector3d c = b.centres[i] - impl.config.centre;  // the network's frame (target's)
-      for (int k = 0; k < 3; ++k) centres[i][k] = c[k];
+    for (size_t i = 0; i < b.cam_centres.size(); ++i) {
+      const Eigen::Vector3d c = b.cam_centres[i] - impl.config.centre;
+      for (int k = 0; k < 3; ++k) cam_centres[i][k] = c[k];
       focals[i] = b.focals[i];
     }
-    centres = centres.to(impl.device);
+    cam_centres = cam_centres.to(impl.device);
     focals = focals.to(impl.device);
     LossParts loss_parts;
     {
       std::lock_guard<std::mutex> lock(impl.mutex);
       adam->zero_grad();
-      loss_parts = forward_backward(x, target, mask, centres, focals);
+      loss_parts = forward_backward(x, target, mask, cam_centres, focals);
       adam->step();
       sync_copies();
     }

@@ -23,6 +23,11 @@ struct TrainRequest {
   TrainOptions options;
   fs::path out_dir;        // the model folder: model.json, weights.pt, checkpoint.pt, metrics.jsonl
   bool resume = false;     // continue from out_dir's checkpoint (same step, schedule, optimiser state)
+  // A new run from this model folder's weights, BatchNorm statistics and scene centre instead of a fresh
+  // network (step 0, fresh Adam, the options' schedule); its width and batch_norm must be the options', its
+  // input size need not (fine-tuning at another resolution). Recorded in model.json as "init_model" (not a
+  // training option: a config passed on does not carry it). Ignored, with a message, when resuming.
+  fs::path init_model;
 };
 
 struct ValidationMetrics {

@@ -275,3 +275,86 @@ TEST(augment, one_sample_call_checks_its_options) {
 
 }  // namespace
 }  // namespace scr
+
+namespace scr {
+
+// sample_ray_camera: the camera an augmented image was seen from. Fits u = F * X / Z + c' (and the same in v)
+// over every valid label, in the camera frame at the returned centre (rotation: the frame's pose), and
+// checks F against the returned focal length: the 2D warp's zoom scales it, the 3D re-projection keeps it
+// but moves the centre.
+TEST(augment, sample_ray_camera_is_the_camera_the_labels_project_through) {
+  const int w = 64, h = 48;
+  const Frame f = test::synth_frame("room", w, h, 2);
+  struct Fit {
+    double focal_u = 0, focal_v = 0, max_residual_px = 0;
+  };
+  auto fit = [&](const Frame& a, const SampleRayCamera& rc) {
+    std::vector<std::array<double, 4>> s;  // X/Z, u, Y/Z, v
+    for (int v = 0; v < h; ++v)
+      for (int u = 0; u < w; ++u) {
+        if (!a.mask.at<uint8_t>(v, u)) continue;
+        const cv::Vec3f p = a.coords.at<cv::Vec3f>(v, u);
+        const Eigen::Vector3d d = a.world_from_cam.rotation.transpose() * (Eigen::Vector3d(p[0], p[1], p[2]) - rc.centre_world);
+        s.push_back({d.x() / d.z(), static_cast<double>(u), d.y() / d.z(), static_cast<double>(v)});
+      }
+    EXPECT_GT(s.size(), static_cast<size_t>(w * h / 3));
+    Fit r;
+    double line[2][2];
+    for (int axis = 0; axis < 2; ++axis) {
+      double ma = 0, mu = 0;
+      for (const auto& q : s) ma += q[2 * axis], mu += q[2 * axis + 1];
+      ma /= s.size(), mu /= s.size();
+      double cov = 0, var = 0;
+      for (const auto& q : s) cov += (q[2 * axis] - ma) * (q[2 * axis + 1] - mu), var += (q[2 * axis] - ma) * (q[2 * axis] - ma);
+      line[axis][0] = cov / var;
+      line[axis][1] = mu - line[axis][0] * ma;
+    }
+    r.focal_u = line[0][0];
+    r.focal_v = line[1][0];
+    for (const auto& q : s)
+      for (int axis = 0; axis < 2; ++axis)
+        r.max_residual_px = std::max(r.max_residual_px, std::abs(line[axis][0] * q[2 * axis] + line[axis][1] - q[2 * axis + 1]));
+    return r;
+  };
+  AugmentOptions o;
+  o.subpixel_depth_ratio = 0.05;  // 2D labels on the sampled rays (else up to half a pixel off)
+  // 2D: a zoom by 1.2 and a shift, no roll (a roll would mix the two axes of the fit).
+  AugmentParams p2;
+  p2.mode = AugmentMode::k2d;
+  p2.affine.scale = 1.2;
+  p2.affine.translation_x = 0.05;
+  p2.affine.translation_y = -0.03;
+  const Frame a2 = apply_augment(f, p2, o);
+  const SampleRayCamera r2 = sample_ray_camera(a2, p2);
+  const Fit f2 = fit(a2, r2);
+  EXPECT_NEAR(r2.focal_px, 1.2 * f.camera.fx, 1e-9);
+  EXPECT_NEAR(f2.focal_u, r2.focal_px, 0.01 * r2.focal_px);
+  EXPECT_NEAR(f2.focal_v, r2.focal_px, 0.01 * r2.focal_px);
+  EXPECT_LT(f2.max_residual_px, 0.6);  // nearest labels at depth edges: within half a pixel
+  EXPECT_EQ(r2.centre_world, f.world_from_cam.translation);
+  // 3D: a new camera 0.4 m away, turned by 10 deg; labels project within half a pixel of their pixels.
+  AugmentParams p3;
+  p3.mode = AugmentMode::k3d;
+  p3.perturb.rotation_axis = Eigen::Vector3d(0.3, 1.0, 0.2).normalized();
+  p3.perturb.angle_deg = 10.0;
+  p3.perturb.translation_direction = Eigen::Vector3d(1.0, -0.2, 0.5).normalized();
+  p3.perturb.translation_m = 0.4;
+  const Frame a3 = apply_augment(f, p3, o);
+  const SampleRayCamera r3 = sample_ray_camera(a3, p3);
+  const Fit f3 = fit(a3, r3);
+  EXPECT_DOUBLE_EQ(r3.focal_px, f.camera.fx);
+  EXPECT_NEAR(f3.focal_u, f.camera.fx, 0.01 * f.camera.fx);
+  EXPECT_LT(f3.max_residual_px, 0.6);
+  EXPECT_GT((r3.centre_world - f.world_from_cam.translation).norm(), 0.39);
+  // The check can fail: from the original camera's centre the 3D labels do not line up.
+  SampleRayCamera wrong = r3;
+  wrong.centre_world = f.world_from_cam.translation;
+  EXPECT_GT(fit(a3, wrong).max_residual_px, 2.0);
+  // Original: the frame's own camera.
+  AugmentParams p0;
+  const SampleRayCamera r0 = sample_ray_camera(f, p0);
+  EXPECT_DOUBLE_EQ(r0.focal_px, f.camera.fx);
+  EXPECT_LT(fit(f, r0).max_residual_px, 0.01);
+}
+
+}  // namespace scr

@@ -95,6 +95,21 @@ TEST(net, ray_angle_loss_weighs_errors_across_the_ray_in_pixels) {
   EXPECT_GT(loss_at(0.1f, -1.0f), 1.9 * loss_at(0.1f, 0.0f));
   EXPECT_EQ(g.index({0, torch::indexing::Slice(), 1, 1}).abs().sum().item<float>(), 0.0f);  // invalid: no gradient
   EXPECT_GT(g.index({0, 0, 0, 0}).item<float>(), 0.0f);  // pulls x back towards the ray
+
+  // Two samples with their own centres and focal lengths: each pixel is measured from its own sample's.
+  // Sample 1's camera sits at the origin, its true point 4 m along +z; its prediction is 0.2 m off in y.
+  torch::Tensor t2 = torch::zeros({2, 3, 2, 2}), m2 = torch::zeros({2, 1, 2, 2});
+  t2.index_put_({0}, target[0]);
+  m2.index_put_({0}, mask[0]);
+  t2.index_put_({1, 2, 0, 1}, 4.0);
+  m2.index_put_({1, 0, 0, 1}, 1.0);
+  torch::Tensor p2 = t2.clone();
+  p2.index_put_({0, 0, 0, 0}, 1.1f);  // sample 0: 0.1 m across at 2 m, as above
+  p2.index_put_({1, 1, 0, 1}, 0.2f);
+  const torch::Tensor c2 = torch::tensor({{1.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}});
+  const torch::Tensor f2 = torch::tensor({50.0f, 100.0f});
+  const double e0 = 50.0 * 2.0 * std::sin(std::atan2(0.1, 2.0) / 2.0), e1 = 100.0 * 2.0 * std::sin(std::atan2(0.2, 4.0) / 2.0);
+  EXPECT_NEAR(net::masked_ray_angle_loss(p2, t2, m2, c2, f2).item<double>(), (e0 + e1) / 2.0, 1e-3);
 }
 
 TEST(net, model_save_load_round_trip_and_bad_folders) {

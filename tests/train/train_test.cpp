@@ -380,10 +380,12 @@ TEST(train, corrupt_or_mismatched_checkpoint_is_a_clear_error) {
 TEST(train, init_model_starts_from_its_weights_at_another_input_size) {
   test::TempDir dir;
   // The first model is trained on one scene; the second run starts from it on another scene (other seed) at
-  // another input size, so its saved scene centre says which it started from.
+  // another input size, so its saved scene centre says which it started from. No BatchNorm and a learning
+  // rate of 1e-8: the second run's prediction stays the first model's (a fresh network's would not).
   TrainRequest first;
   first.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
   first.options = tiny_options();
+  first.options.batch_norm = false;
   first.options.max_steps = 5;
   first.out_dir = dir.path() / "first";
   {
@@ -394,10 +396,12 @@ TEST(train, init_model_starts_from_its_weights_at_another_input_size) {
   TrainRequest second;
   second.scene_dir = test::small_synthetic_scene("room", 96, 72, 8, 4, 13);
   second.options = tiny_options();
+  second.options.batch_norm = false;
   second.options.input_width = 96;
   second.options.input_height = 72;
   second.options.max_steps = 3;
-  second.options.init_model = first.out_dir.string();
+  second.options.learning_rate = 1e-8;
+  second.init_model = first.out_dir;
   second.out_dir = dir.path() / "second";
   {
     TrainingSession s(second);
@@ -408,23 +412,55 @@ TEST(train, init_model_starts_from_its_weights_at_another_input_size) {
   EXPECT_EQ(b.config().input_width, 96);
   EXPECT_EQ(b.config().input_height, 72);
   EXPECT_EQ(b.config().centre, a.config().centre);
+  const Json saved = load_json_file(second.out_dir / "model.json");
+  EXPECT_EQ(saved.value("init_model", std::string()), fs::absolute(first.out_dir).string());
+  EXPECT_FALSE(saved["train"].contains("init_model"));  // provenance, not an option a config passes on
+  SceneOptions so;
+  so.width = 96;
+  so.height = 72;
+  const Frame f = Scene::open(second.scene_dir, so).load(Scene::open(second.scene_dir, so).frames(Split::kTrain)[0]);
   TrainRequest fresh = second;
-  fresh.options.init_model.clear();
+  fresh.init_model.clear();
   fresh.out_dir = dir.path() / "fresh";
   {
     TrainingSession s(fresh);
     ASSERT_EQ(run_session(s).back().kind, TrainEvent::Kind::kFinished);
   }
-  EXPECT_NE(Model::load(fresh.out_dir, "cpu").config().centre, a.config().centre);  // the check above can fail
-  // Another width than the init model's is a clear error naming its model.json.
+  const Model c = Model::load(fresh.out_dir, "cpu");
+  EXPECT_NE(c.config().centre, a.config().centre);  // the centre check above can fail
+  EXPECT_FALSE(load_json_file(fresh.out_dir / "model.json").contains("init_model"));
+  // b is a's network: run at a's own input size (a copy of b's folder saying 64x48) it predicts what a
+  // predicts, to the 1e-8 steps.
+  const fs::path b64_dir = dir.path() / "second-at-64x48";
+  fs::create_directories(b64_dir);
+  fs::copy_file(second.out_dir / "weights.pt", b64_dir / "weights.pt");
+  Json b64_json = saved;
+  b64_json["model"]["input_width"] = 64;
+  b64_json["model"]["input_height"] = 48;
+  save_json_file(b64_dir / "model.json", b64_json);
+  const Model b64 = Model::load(b64_dir, "cpu");
+  const double same = cv::norm(b64.predict(f.color), a.predict(f.color), cv::NORM_INF);
+  const double other = cv::norm(c.predict(f.color), b.predict(f.color), cv::NORM_INF);
+  std::printf("init model: prediction differs from the init's by %.2e m; a fresh network's by %.3f m\n", same, other);
+  EXPECT_LT(same, 1e-4);
+  EXPECT_GT(other, 1e-2);
+  // Another width than the init model's is a clear error naming its model.json; so is training into it.
   TrainRequest wider = second;
   wider.options.width = 0.5;
   wider.out_dir = dir.path() / "wider";
-  TrainingSession s(wider);
+  {
+    TrainingSession s(wider);
+    auto ev = run_session(s);
+    ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFailed);
+    EXPECT_NE(ev.back().message.find("model.json"), std::string::npos) << ev.back().message;
+    EXPECT_NE(ev.back().message.find("width"), std::string::npos) << ev.back().message;
+  }
+  TrainRequest into = second;
+  into.out_dir = first.out_dir;
+  TrainingSession s(into);
   auto ev = run_session(s);
   ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFailed);
-  EXPECT_NE(ev.back().message.find("model.json"), std::string::npos) << ev.back().message;
-  EXPECT_NE(ev.back().message.find("width"), std::string::npos) << ev.back().message;
+  EXPECT_NE(ev.back().message.find("output folder"), std::string::npos) << ev.back().message;
 }
 
 }  // namespace scr
