@@ -25,7 +25,7 @@ const std::vector<AugmentSlider>& augment_sliders() {
          "+-%.0f"},
         {"scale_min", "2D scale min", "2D", &O::scale_min, 0.2, 3.0, paper.scale_min, "%.2f"},
         {"scale_max", "2D scale max", "2D", &O::scale_max, 0.2, 3.0, paper.scale_max, "%.2f"},
-        {"subpixel_depth_ratio", "2D sub-pixel labels (depth ratio; 0 = nearest)", "2D", &O::subpixel_depth_ratio, 0.0,
+        {"subpixel_depth_ratio", "2D sub-pixel ratio", "2D", &O::subpixel_depth_ratio, 0.0,
          0.2, paper.subpixel_depth_ratio, "%.2f"},
         {"angle_min_deg", "3D angle min (deg)", "3D", &O::angle_min_deg, 0.0, 180.0, paper.angle_min_deg, "%.0f"},
         {"angle_max_deg", "3D angle max (deg)", "3D", &O::angle_max_deg, 0.0, 180.0, paper.angle_max_deg, "%.0f"},

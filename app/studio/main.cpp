@@ -41,7 +41,8 @@ const char* kUsage =
     "augmentation lab:\n"
     "  --aug KEY=VALUE      set a range / probability (keys of the \"augmentation\" object of a training config,\n"
     "                       e.g. scale_min=0.9; a share p_2d / p_3d / p_original rescales the other two; the\n"
-    "                       others start as the cpu preset's); repeatable\n"
+    "                       others start as the training options' ranges: the cpu preset's or --train-config's);\n"
+    "                       repeatable\n"
     "  --aug-seed N         the preview's seed (default 1; Shuffle draws a new one)\n"
     "  --aug-count N        samples in the preview (default 8)\n"
     "  --aug-mode MODE      preview: mix (as training draws, default) | 2d | 3d\n"
@@ -140,10 +141,12 @@ int main(int argc, char** argv) {
     } else if (a == "--aug") {
       const std::string v = value();
       try {
-        scr::ui::set_augment_option(app.augmentation, v);
+        scr::AugmentOptions check = scr::TrainOptions::preset_options("cpu").augmentation;
+        scr::ui::set_augment_option(check, v);  // a bad key or value is a usage error now, not in the lab
       } catch (const std::exception& e) {
         usage_error(std::string("--aug ") + e.what());
       }
+      app.aug_settings.push_back(v);
     } else if (a == "--aug-seed") {
       app.aug_seed = static_cast<uint64_t>(to_int(a, value(), 0, 2000000000));
     } else if (a == "--aug-count") {

@@ -49,9 +49,10 @@ struct StudioOptions {
   // Studio II: start-up state of the tools (the screenshot tests set it; the user sets it in the panels).
   std::string tool = "training";  // --tool: the Tools window's tab in the full layout (--panel TOOL implies it)
   std::string frame;              // --frame ID: browse this frame first
-  // --aug KEY=VALUE: the augmentation lab's ranges; they start as the training panel's (the cpu preset's), so
-  // "Use for training" keeps what it does not change (the sliders' ticks mark the paper's values).
-  AugmentOptions augmentation = TrainOptions::preset_options("cpu").augmentation;
+  // --aug KEY=VALUE, in order: applied over the training tab's ranges (the cpu preset's, or --train-config's),
+  // which the augmentation lab starts from, so "Use for training" keeps what they do not change (the
+  // sliders' ticks mark the paper's values).
+  std::vector<std::string> aug_settings;
   uint64_t aug_seed = 1;          // --aug-seed
   int aug_count = 8;              // --aug-count
   int aug_mode = 0;               // --aug-mode mix|2d|3d

@@ -35,7 +35,14 @@ bool StudioApp::view3d_shown() const {
 void StudioApp::init_tools() {
   active_tool_ = ui::is_tool_name(options_.panel) ? options_.panel : options_.tool;
   source_ = options_.source;
-  aug_state_.options = options_.augmentation;
+  aug_state_.options = training_state_.options.augmentation;  // after --train-config (StudioApp's constructor)
+  for (const std::string& setting : options_.aug_settings) {
+    try {
+      ui::set_augment_option(aug_state_.options, setting);
+    } catch (const std::exception& e) {  // valid over the cpu preset (main checks) but not over this config's
+      notify("--aug " + setting + ": " + e.what(), true);
+    }
+  }
   aug_state_.seed = options_.aug_seed;
   aug_state_.count = options_.aug_count;
   aug_state_.mode = options_.aug_mode;
