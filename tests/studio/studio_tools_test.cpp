@@ -151,6 +151,18 @@ TEST(studio, augment_lab_preview_is_the_engines_and_follows_the_sliders) {
   EXPECT_TRUE(t.augment);
   EXPECT_EQ(t.augmentation.to_json(), o_small.to_json());
 
+  // The lab starts from the training tab's ranges, --train-config's included; --aug applies over them.
+  const fs::path train_config = tmp.path() / "train.json";
+  save_json_file(train_config, Json{{"augmentation", {{"rotation_max_deg", 3.0}, {"translation_max_m", 0.45}}}});
+  const Shot configured = shoot(tmp, "configured", base + "--train-config " + train_config.string() +
+                                                       " --aug translation_max_m=0.5");
+  const Json& lab = configured.state["augment"]["options"];
+  EXPECT_DOUBLE_EQ(lab["rotation_max_deg"].get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(lab["translation_max_m"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(lab["subpixel_depth_ratio"].get<double>(),
+                   TrainOptions::preset_options("cpu").augmentation.subpixel_depth_ratio);
+  EXPECT_NE(lab["subpixel_depth_ratio"].get<double>(), AugmentOptions{}.subpixel_depth_ratio);  // not the paper's
+
   // The mix (as training draws it): each tile labelled with the engine's mode for its seed.
   const Shot mix = shoot(tmp, "mix", "--scene " + dir.string() + " --panel augment --aug-count 8");
   ASSERT_EQ(mix.state["augment"]["samples"].size(), 8u);
