@@ -418,12 +418,24 @@ void TrainingSession::run(Job& job) {
   auto t0 = Clock::now();
   double loss_sum = 0, angle_sum = 0;
   int loss_n = 0;
+  // Where the steps' time went since the last log line (seconds; on cuda only roughly: kernels run
+  // asynchronously and land wherever the next synchronising call is).
+  struct TimeSplit {
+    double wait = 0, prepare = 0, forward_backward = 0, optimiser = 0, sync = 0;
+  } split;
   const fs::path metrics = out / "metrics.jsonl";
   impl.net->train();
   while (step < total) {
     job.wait_while_paused();
     if (job.should_stop()) break;
+    auto t_step = Clock::now();
+    auto lap = [&t_step](double& into) {  // seconds since the last lap, into `into`
+      const auto now = Clock::now();
+      into += std::chrono::duration<double>(now - t_step).count();
+      t_step = now;
+    };
     Batch b = loader.take();
+    lap(split.wait);
     double lr = o.learning_rate_at(step, total, static_cast<int64_t>(frames.size()));
     for (auto& group : adam->param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
     torch::Tensor x = net::colors_to_tensor(b.colors).to(impl.device);
@@ -432,22 +444,26 @@ void TrainingSession::run(Job& job) {
     target = target.to(impl.device);
     mask = mask.to(impl.device);
     // Camera centres in the network's frame (the target's: world minus the scene centre).
-    torch::Tensor cam_centres = torch::empty({static_cast<int64_t>(b.cam_centres.size()), 3});
-    torch::Tensor focals = torch::empty({static_cast<int64_t>(b.focals.size())});
-    for (size_t i = 0; i < b.cam_centres.size(); ++i) {
+    const int64_t nb = static_cast<int64_t>(b.cam_centres.size());
+    std::vector<float> centre_values, focal_values;
+    for (int64_t i = 0; i < nb; ++i) {
       const Eigen::Vector3d c = b.cam_centres[i] - impl.config.centre;
-      for (int k = 0; k < 3; ++k) cam_centres[i][k] = c[k];
-      focals[i] = b.focals[i];
+      centre_values.insert(centre_values.end(), {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
+      focal_values.push_back(static_cast<float>(b.focals[i]));
     }
-    cam_centres = cam_centres.to(impl.device);
-    focals = focals.to(impl.device);
+    const torch::Tensor cam_centres = torch::from_blob(centre_values.data(), {nb, 3}).to(impl.device, /*non_blocking=*/false, /*copy=*/true);
+    const torch::Tensor focals = torch::from_blob(focal_values.data(), {nb}).to(impl.device, false, true);
+    lap(split.prepare);
     LossParts loss_parts;
     {
       std::lock_guard<std::mutex> lock(impl.mutex);
       adam->zero_grad();
       loss_parts = forward_backward(x, target, mask, cam_centres, focals);
+      lap(split.forward_backward);
       adam->step();
+      lap(split.optimiser);
       sync_copies();
+      lap(split.sync);
     }
     const double loss_value = loss_parts.euclidean_m + o.ray_angle_weight * loss_parts.ray_angle_px;
     if (!std::isfinite(loss_value)) fail(out.string(), "training diverged (loss is " + std::to_string(loss_value) + ") at step " + std::to_string(step));
@@ -473,6 +489,14 @@ void TrainingSession::run(Job& job) {
       Json line = {{"step", step}, {"epoch", epoch}, {"loss", ev.loss}, {"lr", lr}, {"steps_per_s", rate},
                    {"elapsed_s", elapsed}};
       if (o.ray_angle_weight > 0) line["ray_angle_px"] = ev.ray_angle_px;
+      // Mean seconds per step: waiting for the loader, batch to tensors, forward + backward (with the
+      // replicas' gradient sum), the Adam step, the replicas' weight copies.
+      line["step_time_s"] = {{"wait", split.wait / loss_n},
+                             {"prepare", split.prepare / loss_n},
+                             {"forward_backward", split.forward_backward / loss_n},
+                             {"optimiser", split.optimiser / loss_n},
+                             {"sync", split.sync / loss_n}};
+      split = TimeSplit{};
       append_line(metrics, line);
       events_.push(ev);
       loss_sum = angle_sum = 0;

@@ -143,6 +143,18 @@ TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
   EXPECT_LT(err_model, 0.6 * err_centre);
   // The metrics log has one line per log step and the config is saved with the model.
   EXPECT_GE(metric_lines(req.out_dir).size(), losses.size());
+  // Each step line says where the steps' time went; forward and backward take some of it.
+  int split_lines = 0;
+  for (const std::string& l : metric_lines(req.out_dir)) {
+    const Json j = Json::parse(l);
+    if (j.contains("val")) continue;
+    ASSERT_TRUE(j.contains("step_time_s")) << l;
+    for (const char* k : {"wait", "prepare", "forward_backward", "optimiser", "sync"})
+      EXPECT_GE(j["step_time_s"].at(k).get<double>(), 0.0) << k;
+    EXPECT_GT(j["step_time_s"]["forward_backward"].get<double>(), 0.0);
+    ++split_lines;
+  }
+  EXPECT_EQ(split_lines, static_cast<int>(losses.size()));
   Json model_json = load_json_file(req.out_dir / "model.json");
   EXPECT_EQ(model_json["train"]["max_steps"], 150);
 
