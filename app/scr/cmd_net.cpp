@@ -42,7 +42,7 @@ int cmd_train(int argc, char** argv) {
       .option("width", "X", "network width multiplier (1 = the paper's)")
       .option("input", "WxH", "network input resolution")
       .option("batch-norm", "0|1", "BatchNorm after each layer (not in the paper)")
-      .option("ray-angle-weight", "X", "add X times the mean ray angle error in input pixels to the loss (metres per pixel; 0 = eq. 1 only, the paper's; docs/training.md)")
+      .option("ray-angle-weight", "X", "add X times the mean ray angle error (pixels of each sample's image) to the loss (metres per pixel; 0 = eq. 1 only, the paper's; docs/training.md)")
       .option("workers", "N", "data / augmentation threads")
       .option("threads", "N", "LibTorch intra-op threads (0 = default)")
       .option("replicas", "N", "CPU data parallel: network copies, one thread each, sharing the batch (1 = none)")

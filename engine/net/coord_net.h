@@ -4,7 +4,7 @@
 //    scene coordinate image at the input's resolution;
 //  - PatchNet: a DSAC-style patch-based Coordinate CNN (42x42 patch -> one coordinate), only for the
 //    runtime comparison of the paper's Table 3;
-//  - masked_euclidean_loss: the paper's eq. 1; masked_ray_angle_loss: an optional term in training pixels.
+//  - masked_euclidean_loss: the paper's eq. 1; masked_ray_angle_loss: an optional term in pixels.
 #pragma once
 
 #include <torch/torch.h>

@@ -26,7 +26,7 @@ using Clock = std::chrono::steady_clock;
 struct Batch {
   std::vector<cv::Mat> colors, coords;
   std::vector<Eigen::Vector3d> cam_centres;  // each sample's camera centre in the world (sample_ray_camera)
-  std::vector<double> focals;                // each sample's focal length, pixels of its image
+  std::vector<double> focals_px;             // each sample's focal length, pixels of its image
 };
 
 // Prepares batches in worker threads: batch `s` holds the frames of positions [s B, (s + 1) B) of the
@@ -95,7 +95,7 @@ class BatchLoader {
           b.colors.push_back(a.frame.color);
           b.coords.push_back(a.frame.coords);
           b.cam_centres.push_back(rc.centre_world);
-          b.focals.push_back(rc.focal_px);
+          b.focals_px.push_back(rc.focal_px);
         }
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(m_);
@@ -357,11 +357,11 @@ void TrainingSession::run(Job& job) {
     double euclidean_m = 0, ray_angle_px = 0;
   };
   auto loss_of = [&](const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
-                     const torch::Tensor& cam_centres, const torch::Tensor& focals, double weight, LossParts& parts) {
+                     const torch::Tensor& cam_centres, const torch::Tensor& focals_px, double weight, LossParts& parts) {
     torch::Tensor loss = net::masked_euclidean_loss(pred, target, mask);
     parts.euclidean_m = weight * loss.item<double>();
     if (o.ray_angle_weight > 0) {
-      torch::Tensor angle = net::masked_ray_angle_loss(pred, target, mask, cam_centres, focals);
+      torch::Tensor angle = net::masked_ray_angle_loss(pred, target, mask, cam_centres, focals_px);
       parts.ray_angle_px = weight * angle.item<double>();
       loss = loss + o.ray_angle_weight * angle;
     }
@@ -369,17 +369,17 @@ void TrainingSession::run(Job& job) {
   };
   // Forward and backward of the whole batch; the gradient is that of the mean over all valid pixels.
   auto forward_backward = [&](const torch::Tensor& x, const torch::Tensor& target, const torch::Tensor& mask,
-                              const torch::Tensor& cam_centres, const torch::Tensor& focals) {
+                              const torch::Tensor& cam_centres, const torch::Tensor& focals_px) {
     LossParts total;
     if (copies.empty()) {
-      loss_of(impl.net->forward(x), target, mask, cam_centres, focals, 1.0, total).backward();
+      loss_of(impl.net->forward(x), target, mask, cam_centres, focals_px, 1.0, total).backward();
       return total;
     }
     const int64_t n = static_cast<int64_t>(copies.size()) + 1;
     // tensor_split: n shares whose sizes differ by at most one (chunk could leave a share of one image
     // or fewer shares than replicas); TrainOptions::check() bounds the smallest one.
     const auto xs = x.tensor_split(n, 0), ts = target.tensor_split(n, 0), ms = mask.tensor_split(n, 0);
-    const auto cs = cam_centres.tensor_split(n, 0), fs = focals.tensor_split(n, 0);
+    const auto cs = cam_centres.tensor_split(n, 0), fs = focals_px.tensor_split(n, 0);
     const double valid_total = std::max(1.0, mask.sum().item<double>());
     std::vector<LossParts> parts(xs.size());
     std::vector<std::exception_ptr> errors(xs.size());
@@ -449,16 +449,16 @@ void TrainingSession::run(Job& job) {
     for (int64_t i = 0; i < nb; ++i) {
       const Eigen::Vector3d c = b.cam_centres[i] - impl.config.centre;
       centre_values.insert(centre_values.end(), {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
-      focal_values.push_back(static_cast<float>(b.focals[i]));
+      focal_values.push_back(static_cast<float>(b.focals_px[i]));
     }
     const torch::Tensor cam_centres = torch::from_blob(centre_values.data(), {nb, 3}).to(impl.device, /*non_blocking=*/false, /*copy=*/true);
-    const torch::Tensor focals = torch::from_blob(focal_values.data(), {nb}).to(impl.device, false, true);
+    const torch::Tensor focals_px = torch::from_blob(focal_values.data(), {nb}).to(impl.device, false, true);
     lap(split.prepare);
     LossParts loss_parts;
     {
       std::lock_guard<std::mutex> lock(impl.mutex);
       adam->zero_grad();
-      loss_parts = forward_backward(x, target, mask, cam_centres, focals);
+      loss_parts = forward_backward(x, target, mask, cam_centres, focals_px);
       lap(split.forward_backward);
       adam->step();
       lap(split.optimiser);

@@ -45,7 +45,7 @@ struct TrainEvent {
   int64_t total_steps = 0;
   double epoch = 0;
   double loss = 0;           // mean training loss (eq. 1, metres) since the previous kStep event
-  double ray_angle_px = 0;   // mean ray angle term (pixels of the input) over the same steps; 0 when its
+  double ray_angle_px = 0;   // mean ray angle term (pixels of the samples' images) over the same steps; 0 when its
                              // weight is 0 (TrainOptions::ray_angle_weight)
   double learning_rate = 0;
   double steps_per_s = 0;
