@@ -23,9 +23,10 @@ fi
 echo "== scr scene info $scene"
 "$scr" scene info "$scene"
 
-# The folder name carries the preset's version: a model of an earlier cpu preset (or ground truth) is not
-# resumed or re-evaluated as if it were this one. Bump it when the preset changes.
-model="$cache/models/$(basename "$scene")-cpu-v5"
+# The folder name carries a hash of the options the cpu preset resolves to (`scr train --print-config`), so a
+# model of an earlier cpu preset is not resumed or re-evaluated as if it were this one.
+preset_key="$("$scr" train --preset cpu --print-config | sha256sum | cut -c1-12)"
+model="$cache/models/$(basename "$scene")-cpu-$preset_key"
 if [ -f "$model/train_state.json" ] && grep -q '"step": *\([0-9]*\)' "$model/train_state.json" &&
    [ "$(sed -n 's/.*"step": *\([0-9]*\).*/\1/p' "$model/train_state.json")" = \
      "$(sed -n 's/.*"total_steps": *\([0-9]*\).*/\1/p' "$model/train_state.json")" ]; then

@@ -47,7 +47,8 @@ int cmd_train(int argc, char** argv) {
       .option("threads", "N", "LibTorch intra-op threads (0 = default)")
       .option("replicas", "N", "CPU data parallel: network copies, one thread each, sharing the batch (1 = none)")
       .option("validate-every", "N", "steps between validations")
-      .option("seed", "N", "seed for initialisation, frame order and augmentation");
+      .option("seed", "N", "seed for initialisation, frame order and augmentation")
+      .flag("print-config", "print the training options the preset, --config and flags resolve to (JSON, as --config reads it and model.json saves it) and exit; needs no --scene or --out");
   add_scene_options(args, false);
   char note[256];
   std::snprintf(note, sizeof note,
@@ -58,13 +59,6 @@ int cmd_train(int argc, char** argv) {
                 cpu.replicas, cpu.torch_threads, cpu.max_steps, cpu.learning_rate);
   args.note(note);
   if (!args.parse(argc, argv)) return 0;
-  if (args.get("scene").empty() || args.get("out").empty()) throw UsageError("--scene DIR and --out MODEL_DIR are required");
-  TrainRequest req;
-  req.scene_dir = args.get("scene");
-  req.scene = scene_options_from(args);
-  req.out_dir = args.get("out");
-  req.resume = args.has("resume");
-  req.init_model = args.get("init");
   TrainOptions o = TrainOptions::preset_options(args.get("preset"));
   if (!args.get("config").empty()) o.merge_json(load_json_file(args.get("config")), args.get("config"));
   if (args.has("no-augment")) o.augment = false;
@@ -83,6 +77,18 @@ int cmd_train(int argc, char** argv) {
   if (args.has("validate-every")) o.validate_every = args.get_int("validate-every");
   if (args.has("seed")) o.seed = args.get_u64("seed");
   o.check();
+  if (args.has("print-config")) {
+    std::printf("%s\n", o.to_json().dump(2).c_str());
+    return 0;
+  }
+
+  if (args.get("scene").empty() || args.get("out").empty()) throw UsageError("--scene DIR and --out MODEL_DIR are required");
+  TrainRequest req;
+  req.scene_dir = args.get("scene");
+  req.scene = scene_options_from(args);
+  req.out_dir = args.get("out");
+  req.resume = args.has("resume");
+  req.init_model = args.get("init");
   req.options = o;
 
   TrainingSession session(req);

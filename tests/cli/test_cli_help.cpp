@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "common/test_support.h"
+#include "core/json_io.h"
 
 namespace scr {
 namespace {
@@ -57,6 +58,42 @@ TEST(cli, every_command_has_a_help_without_duplicate_options) {
     }
     EXPECT_TRUE(seen.count("help")) << c;
   }
+}
+
+// `scr train --print-config ARGS`, parsed; a failed run or unparsable output fails the test.
+Json print_config(const std::string& args) {
+  const fs::path scr = test::build_dir() / "bin" / "scr";
+  auto [rc, text] = capture(scr.string() + " train --print-config " + args);
+  EXPECT_EQ(rc, 0) << args << ":\n" << text;
+  try {
+    return Json::parse(text);
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << args << ": not JSON (" << e.what() << "):\n" << text;
+    return Json();
+  }
+}
+
+// `scr train --print-config` prints the options the preset, --config and the flags resolve to, as a config
+// that --config reads back whole (scripts/demo.sh names its model folder after a hash of it).
+TEST(cli, train_print_config_resolves_preset_config_and_flags) {
+  test::TempDir dir;
+  const fs::path config = dir.path() / "config.json";
+  save_json_file(config, Json{{"learning_rate", 0.0007}, {"augmentation", {{"translation_max_m", 0.9}}}});
+  const Json cpu = print_config("--preset cpu");
+  const Json paper = print_config("--preset paper");
+  const Json printed = print_config("--preset cpu --steps 7 --config " + config.string());
+  ASSERT_TRUE(cpu.is_object() && paper.is_object() && printed.is_object());
+  EXPECT_NE(cpu.at("width"), paper.at("width"));
+  EXPECT_EQ(printed.at("max_steps"), 7);                                            // the flag
+  EXPECT_DOUBLE_EQ(printed.at("learning_rate").get<double>(), 0.0007);              // the config
+  EXPECT_DOUBLE_EQ(printed.at("augmentation").at("translation_max_m").get<double>(), 0.9);
+  EXPECT_EQ(printed.at("width"), cpu.at("width"));                                  // the preset's, kept
+  EXPECT_EQ(printed.at("augmentation").at("rotation_max_deg"), cpu.at("augmentation").at("rotation_max_deg"));
+
+  // Complete: applied over the other preset it gives the same options back.
+  const fs::path printed_file = dir.path() / "printed.json";
+  save_json_file(printed_file, printed);
+  EXPECT_EQ(print_config("--preset paper --config " + printed_file.string()), printed);
 }
 
 }  // namespace
