@@ -34,7 +34,7 @@ int cmd_train(int argc, char** argv) {
       .flag("no-augment", "train without augmentation (the paper's 'noaug' ablation)")
       .flag("resume", "continue from MODEL_DIR's checkpoint (same step, schedule and optimiser state)")
       .option("init", "MODEL_DIR", "start a new run from this model's weights, BatchNorm statistics and scene centre (same width and BatchNorm; the input size may differ; ignored by --resume once a checkpoint exists)")
-      .option("device", "NAME", "cpu | cuda | auto (cuda when available)", "auto")
+      .option("device", "NAME", "cpu | cuda | auto (cuda when available); over the config's 'device'", "auto")
       .option("steps", "N", "run length in steps (overrides epochs)")
       .option("epochs", "N", "run length in epochs")
       .option("batch", "N", "batch size")
@@ -62,7 +62,7 @@ int cmd_train(int argc, char** argv) {
   TrainOptions o = TrainOptions::preset_options(args.get("preset"));
   if (!args.get("config").empty()) o.merge_json(load_json_file(args.get("config")), args.get("config"));
   if (args.has("no-augment")) o.augment = false;
-  o.device = args.get("device");
+  if (args.has("device")) o.device = args.get("device");
   if (args.has("steps")) o.max_steps = args.get_int("steps");
   if (args.has("epochs")) o.epochs = args.get_double("epochs"), o.max_steps = 0;
   if (args.has("batch")) o.batch_size = args.get_int("batch");

@@ -3,3 +3,6 @@ scr_add_test(test_cli
   SOURCES test_cli_help.cpp
   DEPS scr::core scr_test_common)
 add_dependencies(test_cli scr)
+if(SCR_WITH_TORCH)
+  target_compile_definitions(test_cli PRIVATE SCR_TEST_TRAIN_COMMANDS=1)  # scr train exists
+endif()

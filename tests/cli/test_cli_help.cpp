@@ -17,10 +17,10 @@
 namespace scr {
 namespace {
 
-// Runs `cmd`, returns (exit status, stdout + stderr).
-std::pair<int, std::string> capture(const std::string& cmd) {
+// Runs `cmd`, returns (exit status, stdout + stderr, or stdout alone).
+std::pair<int, std::string> capture(const std::string& cmd, bool with_stderr = true) {
   std::string out;
-  FILE* pipe = ::popen((cmd + " 2>&1").c_str(), "r");
+  FILE* pipe = ::popen((with_stderr ? cmd + " 2>&1" : cmd).c_str(), "r");
   if (!pipe) return {-1, ""};
   std::array<char, 4096> buf;
   size_t n;
@@ -63,7 +63,7 @@ TEST(cli, every_command_has_a_help_without_duplicate_options) {
 // `scr train --print-config ARGS`, parsed; a failed run or unparsable output fails the test.
 Json print_config(const std::string& args) {
   const fs::path scr = test::build_dir() / "bin" / "scr";
-  auto [rc, text] = capture(scr.string() + " train --print-config " + args);
+  auto [rc, text] = capture("'" + scr.string() + "' train --print-config " + args, /*with_stderr=*/false);
   EXPECT_EQ(rc, 0) << args << ":\n" << text;
   try {
     return Json::parse(text);
@@ -76,15 +76,24 @@ Json print_config(const std::string& args) {
 // `scr train --print-config` prints the options the preset, --config and the flags resolve to, as a config
 // that --config reads back whole (scripts/demo.sh names its model folder after a hash of it).
 TEST(cli, train_print_config_resolves_preset_config_and_flags) {
+#ifndef SCR_TEST_TRAIN_COMMANDS
+  GTEST_SKIP() << "scr was built without LibTorch (SCR_WITH_TORCH=OFF): no scr train";
+#endif
   test::TempDir dir;
   const fs::path config = dir.path() / "config.json";
-  save_json_file(config, Json{{"learning_rate", 0.0007}, {"augmentation", {{"translation_max_m", 0.9}}}});
+  save_json_file(config, Json{{"learning_rate", 0.0007},
+                              {"batch_size", 12},
+                              {"device", "cpu"},
+                              {"augmentation", {{"translation_max_m", 0.9}}}});
   const Json cpu = print_config("--preset cpu");
   const Json paper = print_config("--preset paper");
-  const Json printed = print_config("--preset cpu --steps 7 --config " + config.string());
+  const Json printed = print_config("--preset cpu --steps 7 --batch 6 --config '" + config.string() + "'");
   ASSERT_TRUE(cpu.is_object() && paper.is_object() && printed.is_object());
   EXPECT_NE(cpu.at("width"), paper.at("width"));
   EXPECT_EQ(printed.at("max_steps"), 7);                                            // the flag
+  EXPECT_EQ(printed.at("batch_size"), 6);                                           // the flag over the config
+  EXPECT_EQ(printed.at("device"), "cpu");                                           // the config's, no flag
+  EXPECT_EQ(print_config("--preset cpu --device cuda --config '" + config.string() + "'").at("device"), "cuda");
   EXPECT_DOUBLE_EQ(printed.at("learning_rate").get<double>(), 0.0007);              // the config
   EXPECT_DOUBLE_EQ(printed.at("augmentation").at("translation_max_m").get<double>(), 0.9);
   EXPECT_EQ(printed.at("width"), cpu.at("width"));                                  // the preset's, kept
@@ -93,7 +102,12 @@ TEST(cli, train_print_config_resolves_preset_config_and_flags) {
   // Complete: applied over the other preset it gives the same options back.
   const fs::path printed_file = dir.path() / "printed.json";
   save_json_file(printed_file, printed);
-  EXPECT_EQ(print_config("--preset paper --config " + printed_file.string()), printed);
+  EXPECT_EQ(print_config("--preset paper --config '" + printed_file.string() + "'"), printed);
+
+  // Printed after the options are checked: an invalid combination is an error, not a config.
+  auto [rc, text] = capture("'" + (test::build_dir() / "bin" / "scr").string() + "' train --print-config --batch 0");
+  EXPECT_NE(rc, 0) << text;
+  EXPECT_NE(text.find("batch"), std::string::npos) << text;
 }
 
 }  // namespace
