@@ -24,7 +24,9 @@ echo "== scr scene info $scene"
 "$scr" scene info "$scene"
 
 # The folder name carries a hash of the options the cpu preset resolves to (`scr train --print-config`), so a
-# model of an earlier cpu preset is not resumed or re-evaluated as if it were this one.
+# model of an earlier cpu preset is not resumed or re-evaluated as if it were this one. The hash covers the
+# options, not the code: a change to the network, augmentation or loss code that changes what the preset
+# trains needs a new folder by hand (say, a suffix after the hash).
 preset_key="$("$scr" train --preset cpu --print-config | sha256sum | cut -c1-12)"
 model="$cache/models/$(basename "$scene")-cpu-$preset_key"
 if [ -f "$model/train_state.json" ] && grep -q '"step": *\([0-9]*\)' "$model/train_state.json" &&
