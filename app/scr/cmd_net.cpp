@@ -121,12 +121,14 @@ int cmd_train(int argc, char** argv) {
         break;
       case TrainEvent::Kind::kStep:
         if (!bar) bar = std::make_unique<ProgressBar>("train", ev->total_steps);
-        if (ev->ray_angle_px > 0)  // the ray angle term is on (ray_angle_weight > 0)
-          std::snprintf(extra, sizeof extra, "loss %.4f m  ray %.2f px  lr %.2g  epoch %.1f", ev->loss, ev->ray_angle_px,
-                        ev->learning_rate, ev->epoch);
-        else
-          std::snprintf(extra, sizeof extra, "loss %.4f m  lr %.2g  epoch %.1f", ev->loss, ev->learning_rate, ev->epoch);
+        {
+          char ray[32] = "";  // the ray angle term, when it is on (ray_angle_weight > 0)
+          if (ev->ray_angle_px > 0) std::snprintf(ray, sizeof ray, "  ray %.2f px", ev->ray_angle_px);
+          std::snprintf(extra, sizeof extra, "loss %.4f m%s  lr %.2g  epoch %.1f", ev->loss, ray, ev->learning_rate,
+                        ev->epoch);
+        }
         bar->set_rate(ev->steps_per_s);
+        bar->set_elapsed(ev->elapsed_s);  // from the run's first step, not from this first logged one
         bar->update(ev->step, extra);
         break;
       case TrainEvent::Kind::kValidation:

@@ -29,6 +29,11 @@ double ProgressBar::elapsed_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+void ProgressBar::set_elapsed(double seconds) {
+  start_ = std::chrono::steady_clock::now() -
+           std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds));
+}
+
 void ProgressBar::update(int64_t done, const std::string& extra) {
   auto now = std::chrono::steady_clock::now();
   if (tty_) {

@@ -16,6 +16,9 @@ class ProgressBar {
   void finish(const std::string& extra = "");
   // Use a rate measured elsewhere (e.g. a resumed run's steps/s) instead of done / elapsed.
   void set_rate(double items_per_s) { rate_override_ = items_per_s; }
+  // Count the elapsed time ("took") from `seconds` ago: for work timed elsewhere that began before the bar
+  // was made (a training run's bar appears with its first logged step).
+  void set_elapsed(double seconds);
 
   double elapsed_s() const;
 

@@ -29,10 +29,13 @@ std::pair<int, std::string> capture(const std::string& cmd, bool with_stderr = t
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+// The built `scr`, and the same quoted for a shell command line.
+fs::path scr_binary() { return test::build_dir() / "bin" / "scr"; }
+std::string scr_command() { return "'" + scr_binary().string() + "'"; }
+
 TEST(cli, every_command_has_a_help_without_duplicate_options) {
-  const fs::path scr = test::build_dir() / "bin" / "scr";
-  ASSERT_TRUE(fs::exists(scr)) << scr;
-  auto [usage_rc, usage] = capture(scr.string());
+  ASSERT_TRUE(fs::exists(scr_binary())) << scr_binary();
+  auto [usage_rc, usage] = capture(scr_command());
   EXPECT_NE(usage_rc, 0) << "scr without a command should fail with its usage";
   // The command list: lines "  name [sub]   description" after "commands:".
   std::vector<std::string> commands;
@@ -45,7 +48,7 @@ TEST(cli, every_command_has_a_help_without_duplicate_options) {
   }
   ASSERT_GE(commands.size(), 8u) << usage;
   for (const std::string& c : commands) {
-    auto [rc, help] = capture(scr.string() + " " + c + " --help");
+    auto [rc, help] = capture(scr_command() + " " + c + " --help");
     EXPECT_EQ(rc, 0) << c << ":\n" << help;
     EXPECT_NE(help.find("usage: scr " + c), std::string::npos) << help;
     std::set<std::string> seen;
@@ -62,8 +65,7 @@ TEST(cli, every_command_has_a_help_without_duplicate_options) {
 
 // `scr train --print-config ARGS`, parsed; a failed run or unparsable output fails the test.
 Json print_config(const std::string& args) {
-  const fs::path scr = test::build_dir() / "bin" / "scr";
-  auto [rc, text] = capture("'" + scr.string() + "' train --print-config " + args, /*with_stderr=*/false);
+  auto [rc, text] = capture(scr_command() + " train --print-config " + args, /*with_stderr=*/false);
   EXPECT_EQ(rc, 0) << args << ":\n" << text;
   try {
     return Json::parse(text);
@@ -105,7 +107,7 @@ TEST(cli, train_print_config_resolves_preset_config_and_flags) {
   EXPECT_EQ(print_config("--preset paper --config '" + printed_file.string() + "'"), printed);
 
   // Printed after the options are checked: an invalid combination is an error, not a config.
-  auto [rc, text] = capture("'" + (test::build_dir() / "bin" / "scr").string() + "' train --print-config --batch 0");
+  auto [rc, text] = capture(scr_command() + " train --print-config --batch 0");
   EXPECT_NE(rc, 0) << text;
   EXPECT_NE(text.find("batch"), std::string::npos) << text;
 }

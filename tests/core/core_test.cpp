@@ -9,6 +9,7 @@
 #include "core/job.h"
 #include "core/json_io.h"
 #include "core/options.h"
+#include "core/progress.h"
 #include "core/queue.h"
 #include "core/rng.h"
 
@@ -122,6 +123,15 @@ TEST(core, atomic_write_leaves_no_temporary_file) {
   int files = 0;
   for (auto& e : fs::directory_iterator(dir.path() / "sub")) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
+}
+
+TEST(core, progress_bar_counts_elapsed_time_from_set_elapsed) {
+  ProgressBar bar("test", 10);
+  EXPECT_LT(bar.elapsed_s(), 60.0);  // a new bar starts at zero
+  bar.set_elapsed(600.0);            // work that began ten minutes before the bar
+  EXPECT_GE(bar.elapsed_s(), 600.0);
+  EXPECT_LT(bar.elapsed_s(), 660.0);
+  EXPECT_EQ(format_duration(bar.elapsed_s()).substr(0, 3), "10:");
 }
 
 }  // namespace scr
