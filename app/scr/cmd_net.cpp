@@ -43,6 +43,9 @@ int cmd_train(int argc, char** argv) {
       .option("input", "WxH", "network input resolution")
       .option("batch-norm", "0|1", "BatchNorm after each layer (not in the paper)")
       .option("ray-angle-weight", "X", "add X times the mean ray angle error (pixels of each sample's image) to the loss (metres per pixel; 0 = eq. 1 only, the paper's; docs/training.md)")
+      .option("loss-clamp", "M", "soft clamp of eq. 1: a pixel's error d counts as d up to M metres and as sqrt(M d) beyond, so gross errors pull less (0 = eq. 1, the paper's)")
+      .option("precision", "NAME", "fp32 | bf16 | auto: bf16 = autocast (bf16 convolutions, float32 weights, Adam state, loss and output layer); auto = bf16 where the CPU reports avx512_bf16 or amx_bf16, fp32 elsewhere and on cuda")
+      .option("levels", "N", "encoder-decoder levels, 1-7 (7 = the paper's Table 1; fewer leave the deepest out)")
       .option("workers", "N", "data / augmentation threads")
       .option("threads", "N", "LibTorch intra-op threads (0 = default)")
       .option("replicas", "N", "CPU data parallel: network copies, one thread each, sharing the batch (1 = none)")
@@ -70,6 +73,9 @@ int cmd_train(int argc, char** argv) {
   if (args.has("width")) o.width = args.get_double("width");
   if (args.has("batch-norm")) o.batch_norm = args.get_int("batch-norm") != 0;
   if (args.has("ray-angle-weight")) o.ray_angle_weight = args.get_double("ray-angle-weight");
+  if (args.has("loss-clamp")) o.loss_clamp_m = args.get_double("loss-clamp");
+  if (args.has("precision")) o.precision = args.get("precision");
+  if (args.has("levels")) o.levels = args.get_int("levels");
   if (args.has("input")) std::tie(o.input_width, o.input_height) = args.get_size("input");
   if (args.has("workers")) o.workers = args.get_int("workers");
   if (args.has("threads")) o.torch_threads = args.get_int("threads");
@@ -169,13 +175,14 @@ int cmd_eval(int argc, char** argv) {
       .option("report", "DIR", "also write the cumulative error histograms (Figure 3) and the coordinate error histogram (Figure 4) as PNG")
       .option("frames", "N", "evaluate this many test frames, evenly spaced (0 = all)", "0")
       .option("dump", "DIR", "also write each frame's predicted and ground-truth coordinates (SEQ/FRAME.pred.npy, .gt.npy, at the network's size) and SEQ/FRAME.json: the poses (world_from_cam, 4x4 row-major), errors, inliers and intrinsics (camera: the coordinates', image_camera: the original image's)")
-      .option("device", "NAME", "cpu | cuda | auto", "auto");
+      .option("device", "NAME", "cpu | cuda | auto", "auto")
+      .option("precision", "NAME", "model | fp32 | bf16 | auto: the network's arithmetic; model = the one its training used (model.json), fp32 where that is bf16 and this CPU lacks it; auto = bf16 where the CPU reports bf16 support, fp32 elsewhere and on cuda", "model");
   add_solver_options(args);
   add_scene_options(args, false);
   if (!args.parse(argc, argv)) return 0;
   if (args.get("scene").empty() || args.get("model").empty()) throw UsageError("--scene DIR and --model MODEL_DIR are required");
   Scene scene = Scene::open(args.get("scene"), scene_options_from(args));
-  Model model = Model::load(args.get("model"), args.get("device"));
+  Model model = Model::load(args.get("model"), args.get("device"), args.get("precision"));
   EvaluationOptions eo;
   eo.solver = solver_options_from(args);
   eo.max_frames = args.get_int("frames");
@@ -215,8 +222,8 @@ int cmd_eval(int argc, char** argv) {
                 100 * run.coordinates.mean_error_within_m(k));
   std::vector<double> net_ms;
   for (const auto& f : run.frames) net_ms.push_back(f.network_ms);
-  std::printf("\nmedian per-frame coordinate error %.1f cm; network %.1f ms per frame, median (%s)\n",
-              100 * run.median_coord_error_m, median(net_ms), model.device().c_str());
+  std::printf("\nmedian per-frame coordinate error %.1f cm; network %.1f ms per frame, median (%s, %s)\n",
+              100 * run.median_coord_error_m, median(net_ms), model.device().c_str(), model.precision().c_str());
   // Is the pose limited by the search or by the coordinates? Score the ground-truth pose like a hypothesis:
   // where a pose outside the thresholds has more inliers than the true one, no search would have done better.
   int truth_beaten = 0, wrong = 0;
@@ -285,27 +292,53 @@ int cmd_bench_net(int argc, char** argv) {
   std::printf("CoordNet width 1: %lld parameters (%.0f MB float32); patch network: %lld parameters\n",
               static_cast<long long>(coord_net_parameters(1.0)), coord_net_parameters(1.0) * 4.0 / (1024 * 1024),
               static_cast<long long>(patch_net_parameters()));
-  TimingStats full = time_full_frame_forward(1.0, 640, 480, device, runs);
+  // The variants timed side by side: fp32 as the network ran before precision and memory format were
+  // options, then what the CPU's bf16 and channels-last give (bf16 rows only where the CPU reports it, or
+  // on cuda). The cpu preset's own variant (its levels) is timed last.
+  // Channels-last is a CPU setting (Model::set_channels_last).
+  std::vector<NetVariant> variants;
+  if (device == "cuda") {
+    variants = {NetVariant{"fp32", false, 7}, NetVariant{"bf16", false, 7}};
+  } else {
+    variants = {NetVariant{"fp32", false, 7}, NetVariant{"fp32", true, 7}};
+    if (cpu_features().bf16()) variants.insert(variants.end(), {NetVariant{"bf16", false, 7}, NetVariant{"bf16", true, 7}});
+  }
+  std::printf("CPU bf16 support: %s\n", cpu_features().describe().c_str());
   TimingStats patch = time_patch_forward(1600, 200, device, std::max(1, runs / 2));
-  std::printf("\n%-44s %10s %10s\n", "forward (Table 3)", "median ms", "p90 ms");
-  std::printf("%-44s %10.1f %10.1f\n", "full-frame CoordNet, 640x480, width 1", full.median_ms, full.p90_ms);
-  std::printf("%-44s %10.1f %10.1f\n", "patch network, 1600 patches of 42x42", patch.median_ms, patch.p90_ms);
-  std::printf("%-44s %10.1fx\n", "full-frame speed-up", patch.median_ms / full.median_ms);
-  rows.push_back({{"figure", "forward_full_frame_640x480"}, {"device", device}, {"threads", threads}, {"median_ms", full.median_ms}, {"p90_ms", full.p90_ms}});
+  std::printf("\n%-52s %10s %10s\n", "forward (Table 3)", "median ms", "p90 ms");
+  double full_fp32_ms = 0;
+  for (const NetVariant& v : variants) {
+    TimingStats full = time_full_frame_forward(1.0, 640, 480, device, runs, v);
+    if (full_fp32_ms == 0) full_fp32_ms = full.median_ms;
+    std::printf("%-52s %10.1f %10.1f\n", ("full-frame CoordNet, 640x480, width 1, " + v.label()).c_str(), full.median_ms,
+                full.p90_ms);
+    rows.push_back({{"figure", "forward_full_frame_640x480"}, {"variant", v.label()}, {"precision", v.precision},
+                    {"channels_last", v.channels_last}, {"device", device}, {"threads", threads},
+                    {"median_ms", full.median_ms}, {"p90_ms", full.p90_ms}});
+  }
+  std::printf("%-52s %10.1f %10.1f\n", "patch network, 1600 patches of 42x42, fp32", patch.median_ms, patch.p90_ms);
+  std::printf("%-52s %10.1fx\n", "full-frame speed-up (fp32)", patch.median_ms / full_fp32_ms);
   rows.push_back({{"figure", "forward_patch_1600"}, {"device", device}, {"threads", threads}, {"median_ms", patch.median_ms}, {"p90_ms", patch.p90_ms}});
-  std::printf("\n%-44s %10s %10s\n", "training step (forward+backward+Adam)", "median ms", "images/s");
+  std::printf("\n%-52s %10s %10s\n", "training step (forward+backward+Adam)", "median ms", "images/s");
   for (const char* name : {"cpu", "paper"}) {
     TrainOptions o = TrainOptions::preset_options(name);
-    // One network on this command's threads: the preset's replicas are not modelled here (the trainer's
-    // log gives the steps/s of a real run).
-    TimingStats t = time_train_step(o.width, o.batch_norm, o.input_width, o.input_height, o.batch_size, device,
-                                    std::max(1, runs / (name[0] == 'p' ? 5 : 1)));
-    char label[96];
-    std::snprintf(label, sizeof label, "%s: width %.2g%s, %dx%d, batch %d", name, o.width, o.batch_norm ? " BN" : "",
-                  o.input_width, o.input_height, o.batch_size);
-    std::printf("%-44s %10.1f %10.1f\n", label, t.median_ms, o.batch_size * 1000.0 / t.median_ms);
-    rows.push_back({{"figure", std::string("train_step_") + name}, {"device", device}, {"threads", threads}, {"median_ms", t.median_ms},
-                    {"images_per_s", o.batch_size * 1000.0 / t.median_ms}});
+    std::vector<NetVariant> step_variants = variants;
+    if (o.levels != 7)
+      for (const NetVariant& v : variants) step_variants.push_back(NetVariant{v.precision, v.channels_last, o.levels});
+    if (name[0] == 'p') step_variants = {variants.front(), variants.back()};  // 50 s a step on two cores
+    for (const NetVariant& v : step_variants) {
+      // One network on this command's threads: the preset's replicas are not modelled here (the trainer's
+      // log gives the steps/s of a real run).
+      TimingStats t = time_train_step(o.width, o.batch_norm, o.input_width, o.input_height, o.batch_size, device,
+                                      std::max(1, runs / (name[0] == 'p' ? 5 : 1)), v);
+      char label[128];
+      std::snprintf(label, sizeof label, "%s: width %.2g%s, %dx%d, batch %d, %s", name, o.width,
+                    o.batch_norm ? " BN" : "", o.input_width, o.input_height, o.batch_size, v.label().c_str());
+      std::printf("%-52s %10.1f %10.1f\n", label, t.median_ms, o.batch_size * 1000.0 / t.median_ms);
+      rows.push_back({{"figure", std::string("train_step_") + name}, {"variant", v.label()}, {"precision", v.precision},
+                      {"channels_last", v.channels_last}, {"levels", v.levels}, {"device", device},
+                      {"threads", threads}, {"median_ms", t.median_ms}, {"images_per_s", o.batch_size * 1000.0 / t.median_ms}});
+    }
   }
   std::printf("(one network on %d thread(s); a preset's replicas are not modelled: scr train logs its steps/s)\n", threads);
   if (!args.get("json").empty()) save_json_file(args.get("json"), rows);
@@ -324,7 +357,7 @@ int localize_with_model(const Args& args) {
       throw UsageError("--intrinsics: expected FX,FY,CX,CY (pixels)");
     camera.fx = fx, camera.fy = fy, camera.cx = cx, camera.cy = cy;
   }
-  Model model = Model::load(args.get("model"), args.get("device"));
+  Model model = Model::load(args.get("model"), args.get("device"), args.get("precision"));
   SolverOptions so = solver_options_from(args);
   int failures = 0;
   for (size_t i = 0; i < args.positionals().size(); ++i) {

@@ -35,16 +35,33 @@ TimingStats time_runs(const torch::Device& device, int runs, F&& f) {
   return s;
 }
 
+torch::Tensor in_format(const torch::Tensor& x, bool channels_last) {
+  return channels_last ? x.contiguous(torch::MemoryFormat::ChannelsLast) : x;
+}
+
 }  // namespace
 
-TimingStats time_full_frame_forward(double width, int width_px, int height_px, const std::string& device, int runs) {
+std::string NetVariant::label() const {
+  std::string s = precision;
+  if (channels_last) s += " + channels-last";
+  if (levels != 7) s += ", " + std::to_string(levels) + " levels";
+  return s;
+}
+
+TimingStats time_full_frame_forward(double width, int width_px, int height_px, const std::string& device, int runs,
+                                    const NetVariant& v) {
   torch::Device d = to_device(device);
-  net::CoordNet model(width);
+  const bool bf16 = resolve_precision(v.precision, resolve_device(device)) == "bf16";
+  net::CoordNet model(width, false, v.levels);
   model->to(d);
+  net::set_channels_last(*model, v.channels_last);
   model->eval();
   torch::NoGradGuard no_grad;
-  torch::Tensor x = torch::randn({1, 3, height_px, width_px}).to(d);
-  return time_runs(d, runs, [&] { model->forward(x); });
+  torch::Tensor x = in_format(torch::randn({1, 3, height_px, width_px}).to(d), v.channels_last);
+  return time_runs(d, runs, [&] {
+    net::AutocastScope autocast(d, bf16);
+    model->forward(x);
+  });
 }
 
 TimingStats time_patch_forward(int patches, int chunk, const std::string& device, int runs) {
@@ -63,18 +80,25 @@ TimingStats time_patch_forward(int patches, int chunk, const std::string& device
 }
 
 TimingStats time_train_step(double width, bool batch_norm, int width_px, int height_px, int batch, const std::string& device,
-                            int runs) {
+                            int runs, const NetVariant& v) {
   torch::Device d = to_device(device);
-  net::CoordNet model(width, batch_norm);
+  const bool bf16 = resolve_precision(v.precision, resolve_device(device)) == "bf16";
+  net::CoordNet model(width, batch_norm, v.levels);
   model->to(d);
+  net::set_channels_last(*model, v.channels_last);
   model->train();
   torch::optim::Adam adam(model->parameters(), torch::optim::AdamOptions(1e-4));
-  torch::Tensor x = torch::randn({batch, 3, height_px, width_px}).to(d);
+  torch::Tensor x = in_format(torch::randn({batch, 3, height_px, width_px}).to(d), v.channels_last);
   torch::Tensor target = torch::randn({batch, 3, height_px, width_px}).to(d);
   torch::Tensor mask = torch::ones({batch, 1, height_px, width_px}).to(d);
   return time_runs(d, runs, [&] {
     adam.zero_grad();
-    torch::Tensor loss = net::masked_euclidean_loss(model->forward(x), target, mask);
+    torch::Tensor pred;
+    {
+      net::AutocastScope autocast(d, bf16);
+      pred = model->forward(x);
+    }
+    torch::Tensor loss = net::masked_euclidean_loss(pred, target, mask);
     loss.backward();
     adam.step();
   });

@@ -13,13 +13,23 @@ struct TimingStats {
   int runs = 0;
 };
 
+// How a timed network runs: its precision ("fp32" | "bf16": autocast, net/model.h), memory format and
+// levels (7 = Table 1).
+struct NetVariant {
+  std::string precision = "fp32";
+  bool channels_last = false;
+  int levels = 7;
+  std::string label() const;  // "fp32", "bf16 + channels-last", "bf16 + channels-last, 5 levels", ...
+};
+
 // Forward of the full-frame CoordNet (width, width_px x height_px, batch 1) on `device`, after one warm-up.
-TimingStats time_full_frame_forward(double width, int width_px, int height_px, const std::string& device, int runs);
+TimingStats time_full_frame_forward(double width, int width_px, int height_px, const std::string& device, int runs,
+                                    const NetVariant& variant = {});
 // Forward of the patch network on `patches` 42x42 patches, processed in chunks of `chunk` (memory).
 TimingStats time_patch_forward(int patches, int chunk, const std::string& device, int runs);
 // One training step (forward, masked loss, backward, Adam) of one CoordNet at batch x width_px x height_px.
 TimingStats time_train_step(double width, bool batch_norm, int width_px, int height_px, int batch, const std::string& device,
-                            int runs);
+                            int runs, const NetVariant& variant = {});
 // Parameters of CoordNet at a width, and of the patch network.
 int64_t coord_net_parameters(double width);
 int64_t patch_net_parameters();

@@ -1,5 +1,9 @@
 #include "net/coord_net.h"
 
+#include <ATen/autocast_mode.h>
+#include <c10/core/impl/LocalDispatchKeySet.h>
+#include <torch/version.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -26,11 +30,12 @@ std::vector<int> CoordNetImpl::decoder_channels(double width) {
   return c;  // upconv6 .. upconv0
 }
 
-CoordNetImpl::CoordNetImpl(double width, bool batch_norm) {
+CoordNetImpl::CoordNetImpl(double width, bool batch_norm, int levels) {
+  TORCH_CHECK(levels >= 1 && levels <= 7, "CoordNet: levels must be in [1, 7]");
   const std::vector<int> enc = encoder_channels(width), dec = decoder_channels(width);
   const int kernels[7] = {7, 5, 3, 3, 3, 3, 3};
   int in = 3;
-  for (int i = 0; i < 7; ++i) {
+  for (int i = 0; i < levels; ++i) {
     conv_a_.push_back(register_module("conv" + std::to_string(i + 1) + "a", conv(in, enc[i], kernels[i], 2)));
     conv_b_.push_back(register_module("conv" + std::to_string(i + 1) + "b", conv(enc[i], enc[i], kernels[i], 1)));
     if (batch_norm) {
@@ -39,19 +44,20 @@ CoordNetImpl::CoordNetImpl(double width, bool batch_norm) {
     }
     in = enc[i];
   }
-  // Decoder level k = 6..0 (index j = 6 - k): upconv{k} doubles the resolution to that of conv{k}b.
-  for (int j = 0; j < 7; ++j) {
-    int k = 6 - j;
+  // Decoder level k = levels-1..0 (index j = levels-1 - k): upconv{k} doubles the resolution to that of
+  // conv{k}b; its channels are Table 1's for that level (dec[6 - k]).
+  for (int k = levels - 1; k >= 0; --k) {
+    const int c = dec[6 - k];
     upconv_.push_back(register_module(
         "upconv" + std::to_string(k),
-        torch::nn::ConvTranspose2d(torch::nn::ConvTranspose2dOptions(in, dec[j], 3).stride(2).padding(1).output_padding(1))));
+        torch::nn::ConvTranspose2d(torch::nn::ConvTranspose2dOptions(in, c, 3).stride(2).padding(1).output_padding(1))));
     int skip = k >= 1 ? enc[k - 1] : 0;
-    iconv_.push_back(register_module("iconv" + std::to_string(k), conv(dec[j] + skip, dec[j], 3, 1)));
+    iconv_.push_back(register_module("iconv" + std::to_string(k), conv(c + skip, c, 3, 1)));
     if (batch_norm) {
-      bn_up_.push_back(register_module("bn_up" + std::to_string(k), torch::nn::BatchNorm2d(dec[j])));
-      bn_i_.push_back(register_module("bn_i" + std::to_string(k), torch::nn::BatchNorm2d(dec[j])));
+      bn_up_.push_back(register_module("bn_up" + std::to_string(k), torch::nn::BatchNorm2d(c)));
+      bn_i_.push_back(register_module("bn_i" + std::to_string(k), torch::nn::BatchNorm2d(c)));
     }
-    in = dec[j];
+    in = c;
   }
   coord_pred_ = register_module("coord_pred", conv(in, 3, 3, 1));
 }
@@ -66,14 +72,24 @@ torch::Tensor CoordNetImpl::forward(const torch::Tensor& x) {
   std::vector<torch::Tensor> skips;
   torch::Tensor y = x;
   for (size_t i = 0; i < conv_a_.size(); ++i) {
-    y = conv_a_[i]->forward(y);
+    if (y.size(2) > 1 && y.size(3) > 1) {
+      y = conv_a_[i]->forward(y);
+    } else {
+      // oneDNN 2.6 (Debian's LibTorch 1.13) computes the bf16 weight gradient of a stride-2 convolution
+      // whose input is one pixel wide wrongly (up to 1e35 or NaN, AMX and AVX-512 kernels alike; measured,
+      // docs/training.md item 33): such a layer (conv7a at 64x48) runs in float32. Without autocast the
+      // guard and the cast change nothing.
+      c10::impl::ExcludeDispatchKeyGuard no_autocast(c10::autocast_dispatch_keyset);
+      y = conv_a_[i]->forward(y.to(torch::kFloat32));
+    }
     y = torch::elu(bn ? bn_a_[i]->forward(y) : y);
     y = conv_b_[i]->forward(y);
     y = torch::elu(bn ? bn_b_[i]->forward(y) : y);
     skips.push_back(y);
   }
-  for (int j = 0; j < 7; ++j) {
-    int k = 6 - j;
+  const int n = static_cast<int>(upconv_.size());
+  for (int j = 0; j < n; ++j) {
+    int k = n - 1 - j;
     y = upconv_[j]->forward(y);
     y = k >= 1 ? crop_to(y, skips[k - 1].size(2), skips[k - 1].size(3)) : crop_to(y, x.size(2), x.size(3));
     y = torch::elu(bn ? bn_up_[j]->forward(y) : y);
@@ -81,7 +97,55 @@ torch::Tensor CoordNetImpl::forward(const torch::Tensor& x) {
     y = iconv_[j]->forward(y);
     y = torch::elu(bn ? bn_i_[j]->forward(y) : y);
   }
-  return coord_pred_->forward(y);
+  // The output layer in float32 whatever the autocast state (see the class comment).
+  c10::impl::ExcludeDispatchKeyGuard no_autocast(c10::autocast_dispatch_keyset);
+  return coord_pred_->forward(y.to(torch::kFloat32));
+}
+
+namespace {
+
+// LibTorch 2.4 replaced the per-device autocast setters by ones that take the device type.
+#if TORCH_VERSION_MAJOR > 2 || (TORCH_VERSION_MAJOR == 2 && TORCH_VERSION_MINOR >= 4)
+bool autocast_enabled(bool cuda) { return at::autocast::is_autocast_enabled(cuda ? at::kCUDA : at::kCPU); }
+void set_autocast_enabled(bool cuda, bool on) { at::autocast::set_autocast_enabled(cuda ? at::kCUDA : at::kCPU, on); }
+at::ScalarType autocast_dtype(bool cuda) { return at::autocast::get_autocast_dtype(cuda ? at::kCUDA : at::kCPU); }
+void set_autocast_dtype(bool cuda, at::ScalarType t) { at::autocast::set_autocast_dtype(cuda ? at::kCUDA : at::kCPU, t); }
+#else
+bool autocast_enabled(bool cuda) { return cuda ? at::autocast::is_enabled() : at::autocast::is_cpu_enabled(); }
+void set_autocast_enabled(bool cuda, bool on) { cuda ? at::autocast::set_enabled(on) : at::autocast::set_cpu_enabled(on); }
+at::ScalarType autocast_dtype(bool cuda) {
+  return cuda ? at::autocast::get_autocast_gpu_dtype() : at::autocast::get_autocast_cpu_dtype();
+}
+void set_autocast_dtype(bool cuda, at::ScalarType t) {
+  cuda ? at::autocast::set_autocast_gpu_dtype(t) : at::autocast::set_autocast_cpu_dtype(t);
+}
+#endif
+
+}  // namespace
+
+AutocastScope::AutocastScope(const torch::Device& device, bool enabled) : enabled_(enabled), cuda_(device.is_cuda()) {
+  if (!enabled_) return;
+  was_enabled_ = autocast_enabled(cuda_);
+  was_dtype_ = autocast_dtype(cuda_);
+  set_autocast_dtype(cuda_, at::kBFloat16);
+  set_autocast_enabled(cuda_, true);
+  at::autocast::increment_nesting();
+}
+
+AutocastScope::~AutocastScope() {
+  if (!enabled_) return;
+  // The cast weights are cached while autocast is on; the outermost scope frees them (the next step's
+  // weights differ).
+  if (at::autocast::decrement_nesting() == 0) at::autocast::clear_cache();
+  set_autocast_enabled(cuda_, was_enabled_);
+  set_autocast_dtype(cuda_, was_dtype_);
+}
+
+void set_channels_last(torch::nn::Module& module, bool channels_last) {
+  torch::NoGradGuard no_grad;
+  const auto format = channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous;
+  for (auto& p : module.parameters())
+    if (p.dim() == 4) p.set_data(p.contiguous(format));
 }
 
 PatchNetImpl::PatchNetImpl() {
@@ -109,6 +173,16 @@ torch::Tensor masked_euclidean_loss(const torch::Tensor& pred, const torch::Tens
   torch::Tensor dist = torch::sqrt((pred - target).pow(2).sum(1, /*keepdim=*/true) + 1e-8);
   torch::Tensor valid = mask.sum().clamp_min(1.0);
   return (dist * mask).sum() / valid;
+}
+
+torch::Tensor masked_soft_clamped_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
+                                       double clamp_m) {
+  if (clamp_m <= 0) return masked_euclidean_loss(pred, target, mask);
+  torch::Tensor dist = torch::sqrt((pred - target).pow(2).sum(1, /*keepdim=*/true) + 1e-8);
+  // sqrt(c d) >= d exactly where d <= c: the minimum is d below the clamp and sqrt(c d) above it.
+  torch::Tensor soft = torch::minimum(dist, torch::sqrt(dist * clamp_m));
+  torch::Tensor valid = mask.sum().clamp_min(1.0);
+  return (soft * mask).sum() / valid;
 }
 
 torch::Tensor masked_ray_angle_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,

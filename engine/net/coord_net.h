@@ -19,14 +19,22 @@ namespace scr::net {
 // upconv0 alone for k = 0; coord_pred (3x3, 16 -> 3). ELU after every layer but coord_pred. Sizes that are
 // not multiples of 128 (7 halvings; 480 is not) are handled by cropping each upconv output to its shortcut,
 // so any input size works and the output has the input's size.
+//
+// `levels` < 7 leaves the deepest levels out (not in the paper): the encoder stops at conv{levels}b and the
+// decoder starts at upconv{levels - 1}, so at 64x48 input levels = 5 drops conv6-conv7 and upconv6-upconv5,
+// which run at 1x1 pixels there. The layer names of the levels kept are those of Table 1.
+//
+// Under bf16 autocast (AutocastScope) every layer but coord_pred runs in bf16; coord_pred runs in float32 so
+// that the coordinates are not rounded to bf16's 8 significant bits (1.6 cm steps at 2-4 m).
 class CoordNetImpl : public torch::nn::Module {
  public:
   // batch_norm: a BatchNorm after every convolution but coord_pred (not in the paper; an option for fast
   // training on small budgets, see docs/training.md).
-  explicit CoordNetImpl(double width = 1.0, bool batch_norm = false);
-  // x: B x 3 x H x W (normalised colour). Returns B x 3 x H x W: scene coordinates in metres relative to
-  // the model's scene centre (the caller adds the centre).
+  explicit CoordNetImpl(double width = 1.0, bool batch_norm = false, int levels = 7);
+  // x: B x 3 x H x W (normalised colour). Returns B x 3 x H x W float32: scene coordinates in metres relative
+  // to the model's scene centre (the caller adds the centre).
   torch::Tensor forward(const torch::Tensor& x);
+  int levels() const { return static_cast<int>(conv_a_.size()); }
 
   static std::vector<int> encoder_channels(double width);
   static std::vector<int> decoder_channels(double width);
@@ -53,9 +61,34 @@ class PatchNetImpl : public torch::nn::Module {
 };
 TORCH_MODULE(PatchNet);
 
+// bf16 autocast on the calling thread for the scope's lifetime (LibTorch's autocast: convolutions in bf16,
+// float32 master weights; the thread's previous autocast state is restored at the end). `enabled` false:
+// nothing changes. On a CPU device it sets CPU autocast, on CUDA the CUDA one.
+class AutocastScope {
+ public:
+  AutocastScope(const torch::Device& device, bool enabled);
+  ~AutocastScope();
+  AutocastScope(const AutocastScope&) = delete;
+  AutocastScope& operator=(const AutocastScope&) = delete;
+
+ private:
+  bool enabled_ = false, cuda_ = false, was_enabled_ = false;
+  at::ScalarType was_dtype_ = at::kBFloat16;
+};
+
+// The network's weights (4-D) in channels-last memory format, or back to contiguous: oneDNN's convolutions
+// then skip a layout conversion of every activation (docs/training.md, item 33). Values are unchanged.
+void set_channels_last(torch::nn::Module& module, bool channels_last);
+
 // Mean over valid pixels of ||pred - target||_2 (eq. 1). pred, target: B x 3 x H x W; mask: B x 1 x H x W
 // (1 valid, 0 invalid). Invalid pixels contribute no gradient (target NaNs must be zeroed by the caller).
 torch::Tensor masked_euclidean_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask);
+
+// eq. 1 with a soft clamp: a pixel's distance d counts as d up to clamp_m and as sqrt(clamp_m * d) beyond
+// (continuous, with half the slope at clamp_m and a pull that fades as 1 / sqrt(d): gross errors pull less,
+// as in DSAC*'s reprojection loss). Not in the paper; clamp_m <= 0 is eq. 1 itself.
+torch::Tensor masked_soft_clamped_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
+                                       double clamp_m);
 
 // Mean over valid pixels of focal_px * || u(pred - cam_centre) - u(target - cam_centre) ||_2, u(v) = v / ||v||:
 // the chord between the rays from the sample's camera centre to the predicted and to the true coordinate,

@@ -15,13 +15,19 @@
 namespace scr {
 
 Json ModelConfig::to_json() const {
-  return {{"width", width}, {"batch_norm", batch_norm}, {"input_width", input_width}, {"input_height", input_height}, {"centre", {centre.x(), centre.y(), centre.z()}}};
+  return {{"width", width},
+          {"batch_norm", batch_norm},
+          {"levels", levels},
+          {"input_width", input_width},
+          {"input_height", input_height},
+          {"centre", {centre.x(), centre.y(), centre.z()}}};
 }
 
 ModelConfig ModelConfig::from_json(const Json& j, const std::string& where) {
   ModelConfig c;
   json_get(j, "width", c.width, where);
   json_get(j, "batch_norm", c.batch_norm, where);
+  json_get(j, "levels", c.levels, where);  // models from before the option have none: 7, Table 1
   json_get(j, "input_width", c.input_width, where);
   json_get(j, "input_height", c.input_height, where);
   if (j.contains("centre")) {
@@ -40,6 +46,7 @@ ModelConfig ModelConfig::from_json(const Json& j, const std::string& where) {
 
 void ModelConfig::check() const {
   check_range("width", width, 0.05, 4.0);
+  check_range("levels", levels, 1, 7);
   check_range("input_width", input_width, 16, 4096);
   check_range("input_height", input_height, 16, 4096);
   check_that(centre.allFinite(), "centre", "must be finite");
@@ -55,6 +62,25 @@ std::string resolve_device(const std::string& name) {
     return "cuda";
   }
   throw Error("device '" + name + "': expected cpu, cuda or auto");
+}
+
+std::string resolve_precision(const std::string& name, const std::string& device, const CpuFeatures& cpu) {
+  if (name != "fp32" && name != "bf16" && name != "auto")
+    throw Error("precision '" + name + "': expected fp32, bf16 or auto");
+  if (device != "cpu" && device != "cuda") throw Error("resolve_precision: device '" + device + "' is not resolved");
+  if (name == "fp32") return "fp32";
+  if (device == "cuda") return name == "bf16" ? "bf16" : "fp32";
+  if (name == "auto") return cpu.bf16() ? "bf16" : "fp32";
+  if (!cpu.bf16())
+    throw Error(std::string("precision bf16: this CPU reports neither avx512_bf16 nor amx_bf16") +
+                (cpu.known ? " in /proc/cpuinfo" : " (/proc/cpuinfo could not be read)") +
+                ", so LibTorch would emulate bf16 slowly; use --precision fp32 or auto");
+  return "bf16";
+}
+
+std::string describe_precision(const std::string& asked, const std::string& resolved, const CpuFeatures& cpu) {
+  if (asked != "auto") return resolved + " (asked for)";
+  return resolved + " (auto: the CPU reports " + (cpu.bf16() ? cpu.describe() : "no bf16 support") + ")";
 }
 
 namespace net {
@@ -90,6 +116,11 @@ torch::Tensor colors_to_tensor(const std::vector<cv::Mat>& colors) {
     std::memcpy(t[static_cast<int64_t>(i)].data_ptr(), c.data, static_cast<size_t>(h) * w * 3);
   }
   return (t.permute({0, 3, 1, 2}).to(torch::kFloat32) / 255.0f - 0.5f) / 0.25f;
+}
+
+torch::Tensor to_model_input(const Model::Impl& impl, const torch::Tensor& x) {
+  torch::Tensor y = x.to(impl.device);
+  return impl.channels_last ? y.contiguous(torch::MemoryFormat::ChannelsLast) : y.contiguous();
 }
 
 void coords_to_tensor(const std::vector<cv::Mat>& coords, const Eigen::Vector3d& centre, torch::Tensor& target,
@@ -133,6 +164,15 @@ Model::Model(std::shared_ptr<Impl> impl) : impl_(std::move(impl)) {}
 const ModelConfig& Model::config() const { return impl_->config; }
 const std::string& Model::device() const { return impl_->device_name; }
 int64_t Model::parameter_count() const { return net::parameter_count(*impl_->net); }
+const std::string& Model::precision() const { return impl_->precision; }
+
+void Model::set_precision(const std::string& name) { impl_->precision = resolve_precision(name, impl_->device_name); }
+
+void Model::set_channels_last(bool on) {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->channels_last = on && !impl_->device.is_cuda();
+  net::set_channels_last(*impl_->net, impl_->channels_last);
+}
 
 Model Model::create(const ModelConfig& config, const std::string& device, uint64_t seed) {
   config.check();
@@ -142,18 +182,27 @@ Model Model::create(const ModelConfig& config, const std::string& device, uint64
   impl->device_name = resolve_device(device);
   impl->device = impl->device_name == "cuda" ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
   torch::manual_seed(seed);
-  impl->net = net::CoordNet(config.width, config.batch_norm);
+  impl->net = net::CoordNet(config.width, config.batch_norm, config.levels);
   impl->net->to(impl->device);
+  impl->channels_last = !impl->device.is_cuda();
+  net::set_channels_last(*impl->net, impl->channels_last);
   return Model(impl);
 }
 
-Model Model::load(const fs::path& dir, const std::string& device) {
+Model Model::load(const fs::path& dir, const std::string& device, const std::string& precision) {
   fs::path json_path = dir / "model.json", weights = dir / "weights.pt";
   if (!fs::is_directory(dir)) fail(dir.string(), "model folder not found");
   Json j = load_json_file(json_path);
   if (!j.contains("model")) fail(json_path.string(), "no 'model' section (not a scr model folder?)");
   ModelConfig config = ModelConfig::from_json(j["model"], json_path.string());
   Model m = create(config, device);
+  std::string asked = precision;
+  if (precision == "model") {
+    asked = j.value("precision", std::string("fp32"));
+    if (asked != "bf16") asked = "fp32";
+    if (asked == "bf16" && !m.impl_->device.is_cuda() && !cpu_features().bf16()) asked = "fp32";
+  }
+  m.set_precision(asked);
   if (!fs::exists(weights)) fail(weights.string(), "weights file not found");
   // Module::load replaces tensors whatever their shape, so the shapes are checked against the architecture.
   std::vector<std::pair<std::string, std::vector<int64_t>>> expected;
@@ -175,8 +224,10 @@ Model Model::load(const fs::path& dir, const std::string& device) {
     if (!t) t = buffers.find(name);
     if (!t || t->sizes().vec() != shape)
       fail(weights.string(), "tensor '" + name + "' does not fit the architecture in model.json (width " +
-                                 std::to_string(config.width) + "): weights of another model?");
+                                 std::to_string(config.width) + ", levels " + std::to_string(config.levels) +
+                                 "): weights of another model?");
   }
+  net::set_channels_last(*m.impl_->net, m.impl_->channels_last);  // loading takes the file's layout
   return m;
 }
 
@@ -199,6 +250,7 @@ void Model::save(const fs::path& dir, const Json& extra) const {
   write_file_atomic(weights, bytes.str());  // temporary file + rename, unique per call
   Json j = extra;
   j["model"] = impl_->config.to_json();
+  j["precision"] = impl_->precision;
   j["format"] = "scr-model-1";
   save_json_file(dir / "model.json", j);
 }
@@ -213,8 +265,12 @@ cv::Mat Model::predict(const cv::Mat& color) const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   bool was_training = impl_->net->is_training();
   impl_->net->eval();
-  torch::Tensor x = net::colors_to_tensor({input}).to(impl_->device);
-  torch::Tensor y = impl_->net->forward(x);
+  torch::Tensor x = net::to_model_input(*impl_, net::colors_to_tensor({input}));
+  torch::Tensor y;
+  {
+    net::AutocastScope autocast(impl_->device, impl_->bf16());
+    y = impl_->net->forward(x);
+  }
   if (was_training) impl_->net->train();
   return net::tensor_to_coords(y, 0, c.centre);
 }

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "core/cpu_features.h"
 #include "core/fs.h"
 #include "core/json_io.h"
 
@@ -18,6 +19,8 @@ namespace scr {
 struct ModelConfig {
   double width = 1.0;                                  // channel multiplier (1 = the paper's Table 1)
   bool batch_norm = false;                             // BatchNorm after each layer (not in the paper)
+  int levels = 7;                                      // encoder-decoder levels; 7 = Table 1 (fewer: the deepest
+                                                       // ones left out, CoordNetImpl); absent in model.json: 7
   int input_width = 640;                               // the network runs at this resolution
   int input_height = 480;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();    // scene centre (mean training coordinate), metres
@@ -30,6 +33,16 @@ struct ModelConfig {
 std::string resolve_device(const std::string& name);
 bool cuda_available();
 
+// The arithmetic the network runs in on a resolved device ("cpu" | "cuda"): "fp32" | "bf16" | "auto" ->
+// "fp32" or "bf16". bf16 = LibTorch's autocast (bf16 convolutions, float32 weights, optimiser state, loss
+// and output layer). "auto": bf16 on a CPU that reports bf16 support (cpu.bf16(): avx512_bf16 or amx_bf16),
+// fp32 elsewhere and on cuda (the CUDA bf16 path is an explicit choice until it is measured). An explicit
+// "bf16" on a CPU without bf16 support throws, naming the missing CPU flags. `cpu` is injectable for tests.
+std::string resolve_precision(const std::string& name, const std::string& device,
+                              const CpuFeatures& cpu = cpu_features());
+// One line for logs: "bf16 (auto: the CPU reports avx512_bf16 amx_bf16)", "fp32 (asked for)", ...
+std::string describe_precision(const std::string& asked, const std::string& resolved, const CpuFeatures& cpu = cpu_features());
+
 class Model {
  public:
   Model();  // empty
@@ -37,9 +50,19 @@ class Model {
   static Model create(const ModelConfig& config, const std::string& device = "cpu", uint64_t seed = 1);
   // Reads <dir>/model.json and <dir>/weights.pt; errors name the file (missing, corrupt, or weights that do
   // not fit the architecture in model.json).
-  static Model load(const fs::path& dir, const std::string& device = "auto");
-  // Writes model.json and weights.pt atomically. `extra` is merged into model.json (training config, ...).
+  // `precision`: the arithmetic of predict() here. "model" (default): the one model.json records (the
+  // training's, so evaluation agrees with the training's validation), or fp32 where that is bf16 and this
+  // CPU has no bf16 support, or the file records none; otherwise as resolve_precision.
+  static Model load(const fs::path& dir, const std::string& device = "auto", const std::string& precision = "model");
+  // Writes model.json and weights.pt atomically. `extra` is merged into model.json (training config, ...);
+  // model.json also records the model's current precision ("precision": "fp32" | "bf16").
   void save(const fs::path& dir, const Json& extra = Json::object()) const;
+  // Sets the precision of predict() and of training (resolve_precision on the model's device; throws as it does).
+  void set_precision(const std::string& name);
+  const std::string& precision() const;  // "fp32" | "bf16"
+  // Weights and inputs in channels-last memory format (CPU only: on cuda it stays off). On by default on the
+  // CPU, where oneDNN's convolutions measured faster with it (docs/training.md, item 33). Values are unchanged.
+  void set_channels_last(bool on);
 
   bool empty() const { return !impl_; }
   const ModelConfig& config() const;

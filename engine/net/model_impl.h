@@ -12,6 +12,11 @@ struct Model::Impl {
   ModelConfig config;
   std::string device_name;
   torch::Device device{torch::kCPU};
+  std::string precision = "fp32";  // resolved: "fp32" | "bf16" (bf16: forward under net::AutocastScope)
+  bool bf16() const { return precision == "bf16"; }
+  // Weights and inputs in channels-last memory format (on the CPU; net::set_channels_last): measured faster
+  // for oneDNN's convolutions, in fp32 and bf16 (docs/training.md, item 33).
+  bool channels_last = false;
   net::CoordNet net{nullptr};
   mutable std::mutex mutex;  // serialises train()/eval() mode switches with inference
 };
@@ -27,6 +32,8 @@ void configure_cpu_runtime();
 
 // Colour CV_8UC3 RGB images (all of one size) -> B x 3 x H x W float, normalised to about [-2, 2].
 torch::Tensor colors_to_tensor(const std::vector<cv::Mat>& colors);
+// The model's input on its device and in its memory format (Model::Impl::channels_last).
+torch::Tensor to_model_input(const Model::Impl& impl, const torch::Tensor& x);
 // Coordinates CV_32FC3 (NaN invalid) -> B x 3 x H x W (NaN replaced by 0, centre subtracted) and mask B x 1 x H x W.
 void coords_to_tensor(const std::vector<cv::Mat>& coords, const Eigen::Vector3d& centre, torch::Tensor& target,
                       torch::Tensor& mask);

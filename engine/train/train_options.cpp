@@ -53,6 +53,7 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
 void TrainOptions::check() const {
   check_that(preset == "paper" || preset == "cpu" || preset == "custom", "preset", "must be paper, cpu or custom");
   check_range("width", width, 0.05, 4.0);
+  check_range("levels", levels, 1, 7);
   check_range("input_width", input_width, 16, 4096);
   check_range("input_height", input_height, 16, 4096);
   check_range("learning_rate", learning_rate, 1e-8, 1.0);
@@ -68,6 +69,9 @@ void TrainOptions::check() const {
   check_range("epochs", epochs, 1e-3, 1e9);
   check_range("max_steps", max_steps, 0, 2000000000);
   check_range("ray_angle_weight", ray_angle_weight, 0.0, 100.0);
+  check_range("loss_clamp_m", loss_clamp_m, 0.0, 1000.0);
+  check_that(precision == "fp32" || precision == "bf16" || precision == "auto", "precision",
+             "must be fp32, bf16 or auto");
   augmentation.check();
   check_range("workers", workers, 1, 256);
   check_range("prefetch", prefetch, 1, 1024);
@@ -76,8 +80,9 @@ void TrainOptions::check() const {
   check_that(replicas <= batch_size, "replicas", "must not exceed batch_size (each replica needs a share)");
   if (batch_norm) {
     // BatchNorm in training needs more than one value per channel in every layer; the deepest layers are
-    // the input's size over 128, rounded up (1x1 at 64x48).
-    const int64_t deepest = static_cast<int64_t>((input_width + 127) / 128) * ((input_height + 127) / 128);
+    // the input's size over 2^levels, rounded up (1x1 at 64x48 with the paper's 7 levels, 2x2 with 5).
+    const int64_t f = int64_t{1} << levels;
+    const int64_t deepest = ((input_width + f - 1) / f) * ((input_height + f - 1) / f);
     check_that(batch_size / replicas * deepest >= 2, "batch_size",
                "with batch_norm each replica's share of the batch must hold at least 2 images at this input size "
                "(batch_size " + std::to_string(batch_size) + ", replicas " + std::to_string(replicas) + ")");
@@ -91,14 +96,15 @@ void TrainOptions::check() const {
 
 Json TrainOptions::to_json() const {
   return {{"preset", preset},           {"width", width},           {"batch_norm", batch_norm},
-          {"input_width", input_width}, {"input_height", input_height},
+          {"levels", levels},           {"input_width", input_width}, {"input_height", input_height},
           {"learning_rate", learning_rate}, {"beta1", beta1},
           {"beta2", beta2},             {"eps", eps},
           {"schedule", schedule},       {"lr_decay", lr_decay},
           {"lr_decay_epochs", lr_decay_epochs}, {"lr_min_factor", lr_min_factor},
           {"warmup_steps", warmup_steps}, {"batch_size", batch_size},
           {"epochs", epochs},           {"max_steps", max_steps},
-          {"ray_angle_weight", ray_angle_weight},
+          {"ray_angle_weight", ray_angle_weight}, {"loss_clamp_m", loss_clamp_m},
+          {"precision", precision},     {"channels_last", channels_last},
           {"augment", augment},         {"augmentation", augmentation.to_json()},
           {"workers", workers},         {"prefetch", prefetch},
           {"torch_threads", torch_threads}, {"replicas", replicas},
@@ -116,6 +122,7 @@ void TrainOptions::merge_json(const Json& j, const std::string& where) {
   json_get(j, "preset", preset, where);
   json_get(j, "width", width, where);
   json_get(j, "batch_norm", batch_norm, where);
+  json_get(j, "levels", levels, where);
   json_get(j, "input_width", input_width, where);
   json_get(j, "input_height", input_height, where);
   json_get(j, "learning_rate", learning_rate, where);
@@ -131,6 +138,9 @@ void TrainOptions::merge_json(const Json& j, const std::string& where) {
   json_get(j, "epochs", epochs, where);
   json_get(j, "max_steps", max_steps, where);
   json_get(j, "ray_angle_weight", ray_angle_weight, where);
+  json_get(j, "loss_clamp_m", loss_clamp_m, where);
+  json_get(j, "precision", precision, where);
+  json_get(j, "channels_last", channels_last, where);
   json_get(j, "augment", augment, where);
   if (j.contains("augmentation")) {
     // Over the options so far (the preset's), like every other key: a config naming one range keeps the rest.

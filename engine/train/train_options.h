@@ -15,6 +15,8 @@ struct TrainOptions {
   // Network (engine/net): the paper's Table 1 times `width`, run at input_width x input_height.
   double width = 1.0;               // channel multiplier; paper 1
   bool batch_norm = false;          // BatchNorm after each layer; not in the paper (false)
+  int levels = 7;                   // encoder-decoder levels, 1-7; paper 7 (fewer: the deepest left out, for
+                                    // small inputs where they run at 1x1 pixels; net/coord_net.h)
   int input_width = 640;            // paper 640x480
   int input_height = 480;
   // Adam.
@@ -38,6 +40,17 @@ struct TrainOptions {
   // reprojection error under the sample's true pose; blind to errors along the viewing ray, as the solver is).
   // Metres per pixel; 0 = eq. 1 alone (paper).
   double ray_angle_weight = 0.0;
+  // Soft clamp of eq. 1 (net::masked_soft_clamped_loss): a pixel's distance d counts as d up to this many
+  // metres and as sqrt(clamp * d) beyond, so gross errors pull less. 0 = eq. 1 (paper). The log's `loss`
+  // stays eq. 1 whatever it is.
+  double loss_clamp_m = 0.0;
+  // Arithmetic of forward and backward: "fp32", "bf16" (autocast: bf16 convolutions, float32 master
+  // weights, Adam state, loss and output layer) or "auto" (bf16 where the CPU reports bf16 support,
+  // fp32 elsewhere and on cuda; resolve_precision in net/model.h). The resolved one is printed and saved
+  // in model.json ("precision").
+  std::string precision = "auto";
+  bool channels_last = true;        // CPU: weights and inputs in channels-last memory format (faster
+                                    // convolutions, same values; ignored on cuda)
   // Data.
   bool augment = true;              // false: the paper's "noaug" ablation
   AugmentOptions augmentation;      // ranges and mix (paper defaults)

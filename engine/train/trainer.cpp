@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <exception>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -136,6 +137,62 @@ Eigen::Vector3d mean_coordinate(const std::vector<Frame>& frames) {
   return sum / n;
 }
 
+// Threads that live for the whole run, one per network copy (replicas > 1): run(f) calls f(i) for
+// i = 1..extra on them and f(0) on the caller, and returns when every call has returned. f must not throw.
+class ReplicaThreads {
+ public:
+  explicit ReplicaThreads(int extra) {
+    for (int i = 1; i <= extra; ++i) threads_.emplace_back([this, i] { loop(static_cast<size_t>(i)); });
+  }
+  ~ReplicaThreads() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      quit_ = true;
+    }
+    start_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+  void run(const std::function<void(size_t)>& f) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      task_ = &f;
+      pending_ = threads_.size();
+      ++generation_;
+    }
+    start_.notify_all();
+    f(0);
+    std::unique_lock<std::mutex> lock(m_);
+    done_.wait(lock, [&] { return pending_ == 0; });
+    task_ = nullptr;
+  }
+
+ private:
+  void loop(size_t i) {
+    net::configure_cpu_runtime();  // denormals flushed on this thread too
+    uint64_t seen = 0;
+    for (;;) {
+      const std::function<void(size_t)>* task;
+      {
+        std::unique_lock<std::mutex> lock(m_);
+        start_.wait(lock, [&] { return quit_ || generation_ != seen; });
+        if (quit_) return;
+        seen = generation_;
+        task = task_;
+      }
+      (*task)(i);
+      std::lock_guard<std::mutex> lock(m_);
+      if (--pending_ == 0) done_.notify_all();
+    }
+  }
+  std::mutex m_;
+  std::condition_variable start_, done_;
+  const std::function<void(size_t)>* task_ = nullptr;
+  size_t pending_ = 0;
+  uint64_t generation_ = 0;
+  bool quit_ = false;
+  std::vector<std::thread> threads_;
+};
+
 void append_line(const fs::path& path, const Json& j) {
   std::ofstream out(path, std::ios::app);
   out << j.dump() << '\n';
@@ -228,7 +285,7 @@ void TrainingSession::run(Job& job) {
   if (resumed) {
     Json state = load_json_file(state_file);
     Json saved = state.value("options", Json::object());
-    for (const char* k : {"width", "batch_norm", "input_width", "input_height", "batch_size"}) {
+    for (const char* k : {"width", "batch_norm", "levels", "input_width", "input_height", "batch_size"}) {
       if (saved.contains(k) && saved[k] != options_json[k])
         fail(state_file.string(), std::string("checkpoint was made with ") + k + " = " + saved[k].dump() +
                                       ", the options say " + options_json[k].dump() + " (mismatched checkpoint)");
@@ -252,10 +309,11 @@ void TrainingSession::run(Job& job) {
         fail(out.string(), "the init model folder is the output folder (train into another one)");
       model = Model::load(init, o.device);  // errors name the folder's files
       const ModelConfig& ic = model.config();
-      if (ic.width != o.width || ic.batch_norm != o.batch_norm)
+      if (ic.width != o.width || ic.batch_norm != o.batch_norm || ic.levels != o.levels)
         fail((init / "model.json").string(),
              "init_model has width " + std::to_string(ic.width) + ", batch_norm " + (ic.batch_norm ? "on" : "off") +
-                 "; the options say width " + std::to_string(o.width) + ", batch_norm " + (o.batch_norm ? "on" : "off"));
+                 ", levels " + std::to_string(ic.levels) + "; the options say width " + std::to_string(o.width) +
+                 ", batch_norm " + (o.batch_norm ? "on" : "off") + ", levels " + std::to_string(o.levels));
       model.impl()->config.input_width = o.input_width;  // the network is fully convolutional
       model.impl()->config.input_height = o.input_height;
       message("starting from " + init.string() + " (its weights, BatchNorm statistics and scene centre)");
@@ -263,6 +321,7 @@ void TrainingSession::run(Job& job) {
       ModelConfig mc;
       mc.width = o.width;
       mc.batch_norm = o.batch_norm;
+      mc.levels = o.levels;
       mc.input_width = o.input_width;
       mc.input_height = o.input_height;
       mc.centre = mean_coordinate(frames);
@@ -271,7 +330,10 @@ void TrainingSession::run(Job& job) {
     make_adam(model);
     std::ofstream(out / "metrics.jsonl", std::ios::trunc);  // a new run starts a new log
   }
+  model.set_channels_last(o.channels_last);
+  model.set_precision(o.precision);  // throws for bf16 on a CPU without it (the options' check cannot know)
   Model::Impl& impl = *model.impl();
+  message("precision " + describe_precision(o.precision, model.precision()));
   message("device " + model.device() + ", " + std::to_string(model.parameter_count()) + " parameters (" +
           std::to_string(model.parameter_count() * 4 / (1024 * 1024)) + " MB), " + std::to_string(frames.size()) +
           " frames, " + std::to_string(total) + " steps");
@@ -334,8 +396,9 @@ void TrainingSession::run(Job& job) {
     message("replicas = " + std::to_string(o.replicas) + " is a CPU setting: on " + model.device() +
             " one network takes the whole batch");
   for (int r = 1; r < replicas; ++r) {
-    net::CoordNet c(impl.config.width, impl.config.batch_norm);
+    net::CoordNet c(impl.config.width, impl.config.batch_norm, impl.config.levels);
     c->to(impl.device);
+    net::set_channels_last(*c, impl.channels_last);
     c->train();
     copies.push_back(c);
   }
@@ -356,10 +419,16 @@ void TrainingSession::run(Job& job) {
   struct LossParts {
     double euclidean_m = 0, ray_angle_px = 0;
   };
+  // With loss_clamp_m the optimised term is the soft-clamped eq. 1 and the logged one eq. 1 itself.
   auto loss_of = [&](const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
                      const torch::Tensor& cam_centres, const torch::Tensor& focals_px, double weight, LossParts& parts) {
-    torch::Tensor loss = net::masked_euclidean_loss(pred, target, mask);
-    parts.euclidean_m = weight * loss.item<double>();
+    torch::Tensor loss = net::masked_soft_clamped_loss(pred, target, mask, o.loss_clamp_m);
+    if (o.loss_clamp_m > 0) {
+      torch::NoGradGuard no_grad;
+      parts.euclidean_m = weight * net::masked_euclidean_loss(pred, target, mask).item<double>();
+    } else {
+      parts.euclidean_m = weight * loss.item<double>();
+    }
     if (o.ray_angle_weight > 0) {
       torch::Tensor angle = net::masked_ray_angle_loss(pred, target, mask, cam_centres, focals_px);
       parts.ray_angle_px = weight * angle.item<double>();
@@ -367,12 +436,19 @@ void TrainingSession::run(Job& job) {
     }
     return loss * weight;
   };
+  // The network's forward in the model's precision (bf16: autocast on the calling thread, which is
+  // thread-local state, so each replica's thread sets it for its own forward); the output is float32.
+  auto predict = [&](net::CoordNet& m, const torch::Tensor& x) {
+    net::AutocastScope autocast(impl.device, impl.bf16());
+    return m->forward(x);
+  };
+  ReplicaThreads replica_threads(static_cast<int>(copies.size()));
   // Forward and backward of the whole batch; the gradient is that of the mean over all valid pixels.
   auto forward_backward = [&](const torch::Tensor& x, const torch::Tensor& target, const torch::Tensor& mask,
                               const torch::Tensor& cam_centres, const torch::Tensor& focals_px) {
     LossParts total;
     if (copies.empty()) {
-      loss_of(impl.net->forward(x), target, mask, cam_centres, focals_px, 1.0, total).backward();
+      loss_of(predict(impl.net, x), target, mask, cam_centres, focals_px, 1.0, total).backward();
       return total;
     }
     const int64_t n = static_cast<int64_t>(copies.size()) + 1;
@@ -383,7 +459,7 @@ void TrainingSession::run(Job& job) {
     const double valid_total = std::max(1.0, mask.sum().item<double>());
     std::vector<LossParts> parts(xs.size());
     std::vector<std::exception_ptr> errors(xs.size());
-    auto run_share = [&](size_t i) {
+    const std::function<void(size_t)> run_share = [&](size_t i) {
       try {
         net::CoordNet& m = i == 0 ? impl.net : copies[i - 1];
         // The model's gradients were zeroed by Adam; a copy's still hold the last step's.
@@ -391,15 +467,12 @@ void TrainingSession::run(Job& job) {
           for (auto& p : copy_params[i - 1]) p.mutable_grad() = torch::Tensor();
         // The loss is a mean over the share's valid pixels: weigh it by the share's part.
         const double w = std::max(1.0, ms[i].sum().item<double>()) / valid_total;
-        loss_of(m->forward(xs[i]), ts[i], ms[i], cs[i], fs[i], w, parts[i]).backward();
+        loss_of(predict(m, xs[i]), ts[i], ms[i], cs[i], fs[i], w, parts[i]).backward();
       } catch (...) {
         errors[i] = std::current_exception();
       }
     };
-    std::vector<std::thread> threads;
-    for (size_t i = 1; i < xs.size(); ++i) threads.emplace_back(run_share, i);
-    run_share(0);
-    for (auto& t : threads) t.join();
+    replica_threads.run(run_share);  // share 0 on this thread, the others on the copies' threads
     for (auto& e : errors)
       if (e) std::rethrow_exception(e);
     torch::NoGradGuard no_grad;
@@ -438,7 +511,7 @@ void TrainingSession::run(Job& job) {
     lap(split.wait);
     double lr = o.learning_rate_at(step, total, static_cast<int64_t>(frames.size()));
     for (auto& group : adam->param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-    torch::Tensor x = net::colors_to_tensor(b.colors).to(impl.device);
+    torch::Tensor x = net::to_model_input(impl, net::colors_to_tensor(b.colors));
     torch::Tensor target, mask;
     net::coords_to_tensor(b.coords, impl.config.centre, target, mask);
     target = target.to(impl.device);

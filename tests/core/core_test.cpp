@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "common/test_support.h"
+#include "core/cpu_features.h"
 #include "core/error.h"
 #include "core/job.h"
 #include "core/json_io.h"
@@ -132,6 +133,27 @@ TEST(core, progress_bar_counts_elapsed_time_from_set_elapsed) {
   EXPECT_GE(bar.elapsed_s(), 600.0);
   EXPECT_LT(bar.elapsed_s(), 660.0);
   EXPECT_EQ(format_duration(bar.elapsed_s()).substr(0, 3), "10:");
+}
+
+// The bf16 flags are read from the first "flags" line of a /proc/cpuinfo text, as whole words.
+TEST(core, cpu_flags_name_bf16_support) {
+  const CpuFeatures zen = parse_cpu_flags("processor\t: 0\nflags\t\t: fpu avx2 avx512f avx512_bf16 avx512_vnni\n"
+                                          "processor\t: 1\nflags\t\t: fpu amx_bf16\n");
+  EXPECT_TRUE(zen.known);
+  EXPECT_TRUE(zen.avx512_bf16);
+  EXPECT_FALSE(zen.amx_bf16);  // only the first processor's line is read
+  EXPECT_TRUE(zen.bf16());
+  EXPECT_EQ(zen.describe(), "avx512_bf16");
+  const CpuFeatures spr = parse_cpu_flags("flags : avx512f amx_tile amx_bf16 avx512_bf16\n");
+  EXPECT_TRUE(spr.amx_bf16 && spr.avx512_bf16);
+  EXPECT_EQ(spr.describe(), "avx512_bf16 amx_bf16");
+  const CpuFeatures old = parse_cpu_flags("flags : fpu avx2 avx512f avx512_bf16x\n");  // no whole word
+  EXPECT_TRUE(old.known);
+  EXPECT_FALSE(old.bf16());
+  EXPECT_EQ(old.describe(), "none");
+  const CpuFeatures unknown = parse_cpu_flags("Features : fp asimd\n");  // no x86 flags line
+  EXPECT_FALSE(unknown.known);
+  EXPECT_FALSE(unknown.bf16());
 }
 
 }  // namespace scr

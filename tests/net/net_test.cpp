@@ -160,3 +160,162 @@ TEST(net, tensor_conversion_keeps_values_and_masks_nan) {
 }
 
 }  // namespace scr
+
+namespace scr {
+
+// The precision choice with an injected CPU: auto follows the CPU's bf16 flags, an explicit bf16 without
+// them is an error naming them, fp32 is always fp32, cuda's auto is fp32.
+TEST(net, precision_auto_follows_the_cpu_and_bf16_without_support_is_an_error) {
+  CpuFeatures none;
+  none.known = true;
+  CpuFeatures avx = none, amx = none;
+  avx.avx512_bf16 = true;
+  amx.amx_bf16 = true;
+  EXPECT_EQ(resolve_precision("auto", "cpu", none), "fp32");
+  EXPECT_EQ(resolve_precision("auto", "cpu", avx), "bf16");
+  EXPECT_EQ(resolve_precision("auto", "cpu", amx), "bf16");
+  EXPECT_EQ(resolve_precision("fp32", "cpu", avx), "fp32");
+  EXPECT_EQ(resolve_precision("bf16", "cpu", amx), "bf16");
+  EXPECT_EQ(resolve_precision("auto", "cuda", none), "fp32");
+  EXPECT_EQ(resolve_precision("bf16", "cuda", none), "bf16");
+  try {
+    resolve_precision("bf16", "cpu", none);
+    FAIL() << "bf16 on a CPU without bf16 support was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("avx512_bf16"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("amx_bf16"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(resolve_precision("fp16", "cpu", avx), Error);
+  EXPECT_NE(describe_precision("auto", "fp32", none).find("no bf16 support"), std::string::npos);
+}
+
+// The same weights in fp32 and in bf16 (autocast) predict nearly the same coordinates. Tolerance: bf16 keeps
+// 8 significant bits (relative rounding 2^-9 per value) through 20 layers; measured here (width 0.25, 64x48)
+// at 0.1-0.2 % of the output's standard deviation at the median pixel and 0.4-1.2 % at the worst, so the
+// bounds are 1 % (median) and 5 % (worst pixel) of it. The output layer runs in float32, so the result is float32 in both.
+TEST(net, bf16_forward_agrees_with_fp32_on_the_same_weights) {
+  torch::manual_seed(4);
+  for (bool batch_norm : {false, true}) {
+    net::CoordNet model(0.25, batch_norm);
+    model->eval();
+    torch::NoGradGuard no_grad;
+    torch::Tensor x = torch::randn({2, 3, 48, 64});
+    torch::Tensor y32 = model->forward(x), y16;
+    {
+      net::AutocastScope autocast(torch::Device(torch::kCPU), true);
+      y16 = model->forward(x);
+    }
+    ASSERT_EQ(y16.scalar_type(), torch::kFloat32);
+    const double spread = y32.std().item<double>();
+    torch::Tensor diff = (y16 - y32).abs();
+    const double med = diff.median().item<double>(), worst = diff.max().item<double>();
+    std::printf("bf16 vs fp32 (batch_norm %d): output std %.4f, |diff| median %.5f (%.2f %%), max %.5f (%.2f %%)\n",
+                batch_norm, spread, med, 100 * med / spread, worst, 100 * worst / spread);
+    EXPECT_GT(med, 0.0);  // bf16 did run (the same value everywhere would mean autocast was off)
+    EXPECT_LT(med, 0.01 * spread);
+    EXPECT_LT(worst, 0.05 * spread);
+    // Outside the scope autocast is off again: fp32 to the bit.
+    EXPECT_TRUE(torch::equal(model->forward(x), y32));
+  }
+}
+
+// The weight gradients of one bf16 training step agree with fp32's, layer by layer, at 64x48 (where the
+// deepest layers are 1x1: oneDNN 2.6 gets a stride-2 bf16 convolution on a one-pixel-wide input wrong, and
+// CoordNet runs that one in float32). Without BatchNorm (which makes a bias's exact gradient 0, so rounding
+// is all that is left of it). Bound: 5 % of each layer's fp32 gradient norm (measured: the worst about 1.2 %).
+TEST(net, bf16_gradients_agree_with_fp32_at_small_inputs) {
+  for (int levels : {7, 5}) {
+    torch::manual_seed(6);
+    net::CoordNet model(0.25, false, levels);
+    model->train();
+    torch::Tensor x = torch::randn({4, 3, 48, 64}), target = torch::randn({4, 3, 48, 64}), mask = torch::ones({4, 1, 48, 64});
+    auto grads = [&](bool bf16) {
+      for (auto& p : model->parameters()) p.mutable_grad() = torch::Tensor();
+      torch::Tensor pred;
+      {
+        net::AutocastScope autocast(torch::Device(torch::kCPU), bf16);
+        pred = model->forward(x);
+      }
+      net::masked_euclidean_loss(pred, target, mask).backward();
+      std::vector<torch::Tensor> g;
+      for (auto& p : model->parameters()) g.push_back(p.grad().clone());
+      return g;
+    };
+    const auto g32 = grads(false), g16 = grads(true);
+    const auto names = model->named_parameters().keys();
+    double worst = 0;
+    std::string worst_name;
+    for (size_t i = 0; i < g32.size(); ++i) {
+      const double scale = g32[i].norm().item<double>();
+      if (scale == 0) continue;
+      const double err = (g16[i] - g32[i]).norm().item<double>() / scale;
+      ASSERT_TRUE(std::isfinite(err)) << names[i];
+      EXPECT_LT(err, 0.05) << names[i] << " (levels " << levels << ")";
+      if (err > worst) worst = err, worst_name = names[i];
+    }
+    std::printf("levels %d: bf16 vs fp32 weight gradients, worst layer %s at %.2f %% of its norm\n", levels,
+                worst_name.c_str(), 100 * worst);
+  }
+}
+
+// Channels-last weights and inputs give the same values as contiguous ones.
+TEST(net, channels_last_keeps_the_values) {
+  torch::manual_seed(5);
+  net::CoordNet model(0.25, true);
+  model->eval();
+  torch::NoGradGuard no_grad;
+  torch::Tensor x = torch::randn({2, 3, 48, 64});
+  torch::Tensor a = model->forward(x);
+  net::set_channels_last(*model, true);
+  EXPECT_TRUE(model->named_parameters()["conv2a.weight"].is_contiguous(torch::MemoryFormat::ChannelsLast));
+  torch::Tensor b = model->forward(x.contiguous(torch::MemoryFormat::ChannelsLast));
+  EXPECT_LT((a - b).abs().max().item<double>(), 1e-4 * a.abs().max().item<double>());
+}
+
+// Fewer levels leave the deepest layers out, keep Table 1's names and sizes for the rest and any input size.
+TEST(net, fewer_levels_leave_the_deepest_layers_out) {
+  net::CoordNet full(0.5, true), five(0.5, true, 5);
+  auto params = five->named_parameters();
+  EXPECT_EQ(five->levels(), 5);
+  EXPECT_TRUE(params.contains("conv5b.weight"));
+  EXPECT_FALSE(params.contains("conv6a.weight"));
+  EXPECT_FALSE(params.contains("upconv5.weight"));
+  EXPECT_EQ(params["upconv4.weight"].sizes(), torch::IntArrayRef({256, 128, 3, 3}));  // conv5b's 256 -> 128
+  EXPECT_EQ(params["iconv4.weight"].sizes(), full->named_parameters()["iconv4.weight"].sizes());
+  std::printf("width 0.5: %lld parameters with 7 levels, %lld with 5\n",
+              static_cast<long long>(net::parameter_count(*full)), static_cast<long long>(net::parameter_count(*five)));
+  EXPECT_LT(net::parameter_count(*five), net::parameter_count(*full) / 2);
+  five->eval();
+  torch::NoGradGuard no_grad;
+  for (auto [h, w] : std::vector<std::pair<int, int>>{{48, 64}, {37, 53}})
+    EXPECT_EQ(five->forward(torch::randn({1, 3, h, w})).sizes(), torch::IntArrayRef({1, 3, h, w}));
+  // model.json: levels round-trip; a file without the key (older models) is Table 1.
+  ModelConfig c;
+  c.levels = 5;
+  EXPECT_EQ(ModelConfig::from_json(c.to_json(), "test").levels, 5);
+  Json old = c.to_json();
+  old.erase("levels");
+  EXPECT_EQ(ModelConfig::from_json(old, "test").levels, 7);
+  c.levels = 0;
+  EXPECT_THROW(c.check(), Error);
+}
+
+// The soft-clamped loss: eq. 1 below the clamp, sqrt(clamp * d) above it, and a gradient that fades there.
+TEST(net, soft_clamped_loss_pulls_less_on_gross_errors) {
+  torch::Tensor target = torch::zeros({1, 3, 1, 2});
+  target.index_put_({0, 0, 0, 0}, 0.1);  // 0.1 m off: under a 0.5 m clamp
+  target.index_put_({0, 0, 0, 1}, 2.0);  // 2 m off: over it
+  torch::Tensor mask = torch::ones({1, 1, 1, 2});
+  torch::Tensor pred = torch::zeros({1, 3, 1, 2}, torch::requires_grad());
+  torch::Tensor loss = net::masked_soft_clamped_loss(pred, target, mask, 0.5);
+  EXPECT_NEAR(loss.item<double>(), (0.1 + std::sqrt(0.5 * 2.0)) / 2, 1e-5);
+  loss.backward();
+  // d/dpred of d is -1/2 (mean of 2) along x; of sqrt(c d) it is -0.5 sqrt(c / d) / 2 = -0.125.
+  EXPECT_NEAR(pred.grad().index({0, 0, 0, 0}).item<float>(), -0.5f, 1e-4);
+  EXPECT_NEAR(pred.grad().index({0, 0, 0, 1}).item<float>(), -0.125f, 1e-4);
+  // clamp 0 is eq. 1 itself.
+  EXPECT_NEAR(net::masked_soft_clamped_loss(pred, target, mask, 0).item<double>(),
+              net::masked_euclidean_loss(pred, target, mask).item<double>(), 1e-7);
+}
+
+}  // namespace scr

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "common/test_support.h"
+#include "core/cpu_features.h"
 #include "core/error.h"
 #include "reloc/relocalizer.h"
 #include "train/training_session.h"
@@ -258,7 +259,7 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
   test::TempDir dir;
   fs::path scene = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
   auto train = [&](int replicas, int steps, const std::string& name, double ray_angle_weight = 0.0,
-                   std::vector<TrainEvent>* events_out = nullptr) {
+                   std::vector<TrainEvent>* events_out = nullptr, const std::string& precision = "fp32") {
     TrainRequest req;
     req.scene_dir = scene;
     req.options = tiny_options();
@@ -270,6 +271,7 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
     req.options.replicas = replicas;
     req.options.torch_threads = 1;
     req.options.ray_angle_weight = ray_angle_weight;
+    req.options.precision = precision;  // fp32: the sums are exact up to float rounding
     req.out_dir = dir.path() / name;
     TrainingSession s(req);
     auto events = run_session(s);
@@ -308,6 +310,18 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
       ++logged;
     }
   EXPECT_GT(logged, 0);
+  // In bf16 a share's convolutions round differently from the whole batch's (oneDNN blocks them by batch
+  // size), so the two runs agree to bf16's rounding, not float's: measured 0.8 % of how far training moved
+  // the prediction; bound 3 %.
+  if (cpu_features().bf16()) {
+    Model bf_one = train(1, 6, "bf-one", 0.0, nullptr, "bf16");
+    Model bf_two = train(2, 6, "bf-two", 0.0, nullptr, "bf16");
+    const cv::Mat b1 = bf_one.predict(f.color), b2 = bf_two.predict(f.color);
+    std::printf("replicas in bf16: differ by up to %.2e m (%.2f %% of the movement)\n", cv::norm(b2, b1, cv::NORM_INF),
+                100 * cv::norm(b2, b1, cv::NORM_INF) / moved);
+    EXPECT_GT(cv::norm(b1, p0, cv::NORM_INF), 0.5 * moved);  // it trained
+    EXPECT_LT(cv::norm(b2, b1, cv::NORM_INF), 0.03 * moved);
+  }
   // More replicas than images in a batch is an options error, and so is a share of one image with
   // BatchNorm where the deepest layers are 1x1 (64x48).
   TrainOptions bad = tiny_options();
@@ -473,6 +487,83 @@ TEST(train, init_model_starts_from_its_weights_at_another_input_size) {
   auto ev = run_session(s);
   ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFailed);
   EXPECT_NE(ev.back().message.find("output folder"), std::string::npos) << ev.back().message;
+}
+
+}  // namespace scr
+
+namespace scr {
+
+// bf16 training (autocast) learns as fp32 training does on the same tiny run, and records its precision.
+TEST(train, bf16_tiny_run_lowers_the_loss_as_fp32_does) {
+  if (!cpu_features().bf16()) GTEST_SKIP() << "this CPU reports no bf16 support (" << cpu_features().describe() << ")";
+  test::TempDir dir;
+  fs::path scene = test::small_synthetic_scene("room", 64, 48, 24, 6, 11);
+  auto run = [&](const std::string& precision, std::vector<double>& losses) {
+    TrainRequest req;
+    req.scene_dir = scene;
+    req.options = tiny_options();
+    req.options.max_steps = 150;
+    req.options.augment = false;
+    req.options.batch_norm = true;
+    req.options.precision = precision;
+    req.out_dir = dir.path() / precision;
+    TrainingSession s(req);
+    auto events = run_session(s);
+    EXPECT_EQ(events.back().kind, TrainEvent::Kind::kFinished) << events.back().message;
+    bool said = false;
+    for (const auto& e : events) {
+      if (e.kind == TrainEvent::Kind::kStep) losses.push_back(e.loss);
+      if (e.kind == TrainEvent::Kind::kMessage && e.message.rfind("precision " + precision, 0) == 0) said = true;
+    }
+    EXPECT_TRUE(said) << "no 'precision " << precision << "' message";
+    EXPECT_EQ(load_json_file(req.out_dir / "model.json")["precision"], precision);
+    EXPECT_EQ(Model::load(req.out_dir, "cpu").precision(), precision);  // predicts as it trained
+  };
+  std::vector<double> l32, l16;
+  run("fp32", l32);
+  run("bf16", l16);
+  ASSERT_GE(l32.size(), 4u);
+  ASSERT_EQ(l16.size(), l32.size());
+  std::printf("tiny run: fp32 loss %.3f -> %.3f m, bf16 %.3f -> %.3f m\n", l32.front(), l32.back(), l16.front(), l16.back());
+  EXPECT_LT(l16.back(), 0.6 * l16.front());
+  EXPECT_LT(l16.back(), 1.5 * l32.back());  // not far behind fp32 after the same 150 steps
+  EXPECT_NE(l16.back(), l32.back());        // and not fp32 under another name
+}
+
+// A checkpoint written in bf16 resumes in fp32 and that one again in bf16: the weights and Adam state are
+// float32 whatever the precision, so the run goes on where it was (the loss after a resume continues the
+// curve instead of starting over).
+TEST(train, checkpoint_resumes_across_precisions) {
+  if (!cpu_features().bf16()) GTEST_SKIP() << "this CPU reports no bf16 support (" << cpu_features().describe() << ")";
+  test::TempDir dir;
+  fs::path scene = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  TrainRequest req;
+  req.scene_dir = scene;
+  req.options = tiny_options();
+  req.options.augment = false;
+  req.out_dir = dir.path() / "model";
+  double first_loss = 0, last_loss = 0;
+  for (auto [precision, steps] : std::vector<std::pair<std::string, int>>{{"bf16", 40}, {"fp32", 80}, {"bf16", 120}}) {
+    req.options.precision = precision;
+    req.options.max_steps = steps;
+    req.resume = steps > 40;
+    TrainingSession s(req);
+    auto events = run_session(s);
+    ASSERT_EQ(events.back().kind, TrainEvent::Kind::kFinished) << events.back().message;
+    EXPECT_EQ(events.back().step, steps);
+    std::vector<double> losses;
+    for (const auto& e : events)
+      if (e.kind == TrainEvent::Kind::kStep) losses.push_back(e.loss);
+    ASSERT_FALSE(losses.empty());
+    if (steps == 40) first_loss = losses.front();
+    if (steps > 40) {
+      std::printf("resumed in %s at step %d: loss %.3f m (before %.3f m, the run began at %.3f m)\n", precision.c_str(),
+                  steps - 40, losses.front(), last_loss, first_loss);
+      EXPECT_LT(losses.front(), 0.5 * (first_loss + last_loss));  // near where it stopped, not at the start
+    }
+    last_loss = losses.back();
+    EXPECT_EQ(load_json_file(req.out_dir / "model.json")["precision"], precision);
+  }
 }
 
 }  // namespace scr
