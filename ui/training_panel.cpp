@@ -66,6 +66,16 @@ bool edit_options(TrainOptions& o) {
     o.device = device == 1 ? "cpu" : device == 2 ? "cuda" : "auto";
     changed = true;
   }
+  ImGui::SameLine();
+  int precision = o.precision == "fp32" ? 1 : o.precision == "bf16" ? 2 : 0;
+  ImGui::SetNextItemWidth(90);
+  if (ImGui::Combo("precision", &precision, "auto\0fp32\0bf16\0")) {
+    o.precision = precision == 1 ? "fp32" : precision == 2 ? "bf16" : "auto";
+    changed = true;
+  }
+  changed |= ImGui::InputInt("levels", &o.levels);
+  ImGui::SameLine();
+  changed |= ImGui::InputDouble("loss clamp m", &o.loss_clamp_m, 0, 0, "%.3g");
   ImGui::PopItemWidth();
   return changed;
 }

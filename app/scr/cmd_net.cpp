@@ -53,13 +53,14 @@ int cmd_train(int argc, char** argv) {
       .option("seed", "N", "seed for initialisation, frame order and augmentation")
       .flag("print-config", "print the training options the preset, --config and flags resolve to (JSON, as --config reads it and model.json saves it) and exit; needs no --scene or --out");
   add_scene_options(args, false);
-  char note[256];
+  char note[512];
   std::snprintf(note, sizeof note,
-                "Ctrl-C writes a checkpoint and exits; --resume continues. cpu preset: width %.2g%s, %dx%d, batch %d "
-                "over %d replicas of %d thread(s), %d steps, Adam %.2g with cosine decay, augmentation ranges of its "
-                "own (docs/training.md).",
-                cpu.width, cpu.batch_norm ? " with BatchNorm" : "", cpu.input_width, cpu.input_height, cpu.batch_size,
-                cpu.replicas, cpu.torch_threads, cpu.max_steps, cpu.learning_rate);
+                "Ctrl-C writes a checkpoint and exits; --resume continues. cpu preset: width %.2g%s, %d of 7 levels, "
+                "%dx%d, batch %d over %d replicas of %d thread(s), %d steps, Adam %.2g with cosine decay, precision "
+                "%s (this CPU: %s), augmentation ranges of its own (docs/training.md).",
+                cpu.width, cpu.batch_norm ? " with BatchNorm" : "", cpu.levels, cpu.input_width, cpu.input_height,
+                cpu.batch_size, cpu.replicas, cpu.torch_threads, cpu.max_steps, cpu.learning_rate, cpu.precision.c_str(),
+                resolve_precision(cpu.precision, "cpu").c_str());
   args.note(note);
   if (!args.parse(argc, argv)) return 0;
   TrainOptions o = TrainOptions::preset_options(args.get("preset"));

@@ -76,8 +76,9 @@ class AutocastScope {
   at::ScalarType was_dtype_ = at::kBFloat16;
 };
 
-// The network's weights (4-D) in channels-last memory format, or back to contiguous: oneDNN's convolutions
-// then skip a layout conversion of every activation (docs/training.md, item 33). Values are unchanged.
+// The network's weights (4-D) in channels-last memory format, or back to contiguous (oneDNN's convolutions
+// may then skip layout conversions; whether that pays depends on the sizes: `scr bench net`). Values are
+// unchanged.
 void set_channels_last(torch::nn::Module& module, bool channels_last);
 
 // Mean over valid pixels of ||pred - target||_2 (eq. 1). pred, target: B x 3 x H x W; mask: B x 1 x H x W

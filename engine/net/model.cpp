@@ -184,8 +184,6 @@ Model Model::create(const ModelConfig& config, const std::string& device, uint64
   torch::manual_seed(seed);
   impl->net = net::CoordNet(config.width, config.batch_norm, config.levels);
   impl->net->to(impl->device);
-  impl->channels_last = !impl->device.is_cuda();
-  net::set_channels_last(*impl->net, impl->channels_last);
   return Model(impl);
 }
 

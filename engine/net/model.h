@@ -60,8 +60,8 @@ class Model {
   // Sets the precision of predict() and of training (resolve_precision on the model's device; throws as it does).
   void set_precision(const std::string& name);
   const std::string& precision() const;  // "fp32" | "bf16"
-  // Weights and inputs in channels-last memory format (CPU only: on cuda it stays off). On by default on the
-  // CPU, where oneDNN's convolutions measured faster with it (docs/training.md, item 33). Values are unchanged.
+  // Weights and inputs in channels-last memory format (CPU only: on cuda it stays off); off by default.
+  // Values are unchanged; speed: `scr bench net` (faster for bf16 at 640x480, not at 64x48 training).
   void set_channels_last(bool on);
 
   bool empty() const { return !impl_; }

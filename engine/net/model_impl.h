@@ -14,8 +14,7 @@ struct Model::Impl {
   torch::Device device{torch::kCPU};
   std::string precision = "fp32";  // resolved: "fp32" | "bf16" (bf16: forward under net::AutocastScope)
   bool bf16() const { return precision == "bf16"; }
-  // Weights and inputs in channels-last memory format (on the CPU; net::set_channels_last): measured faster
-  // for oneDNN's convolutions, in fp32 and bf16 (docs/training.md, item 33).
+  // Weights and inputs in channels-last memory format (on the CPU; net::set_channels_last; Model::set_channels_last).
   bool channels_last = false;
   net::CoordNet net{nullptr};
   mutable std::mutex mutex;  // serialises train()/eval() mode switches with inference

@@ -14,15 +14,19 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     return o;  // the struct's defaults are the paper's
   }
   if (name == "cpu") {
-    // Measured on a 2-core laptop-class CPU (docs/training.md): the paper's network at half width with
-    // BatchNorm, at 64x48 (the solver still gets 40 x 40 correspondences in original pixel units), many
-    // small images per step rather than few large ones, a short warm-up and a cosine decay from a high rate,
-    // two replicas of one LibTorch thread each (data parallel: intra-op threads do not scale at this size),
-    // one loader thread, 2D ranges and 3D rotations narrower than the paper's (they fit faster), a wider 3D
-    // translation (0.6 m against 0.2 m: the test paths lie about 0.5 m from the training paths) and sub-pixel
-    // 2D labels. 12 to 15 minutes on the two cores (docs/benchmarks.md).
+    // Measured on a 2-core CPU (docs/training.md): the paper's network at half width with BatchNorm and its
+    // first 4 of 7 levels (at 64x48 the deeper ones run at 2x2 and 1x1 pixels and held 92 % of the weights:
+    // leaving them out trains 2.8x as many steps a second and fits better per second, item 33), at 64x48
+    // (the solver still gets 40 x 40 correspondences in original pixel units), bf16 where the CPU has it
+    // (precision auto), many small images per step rather than few large ones, a short warm-up and a cosine
+    // decay from a high rate, two replicas of one LibTorch thread each (data parallel: intra-op threads do
+    // not scale at this size), one loader thread, 2D ranges and 3D rotations narrower than the paper's (they
+    // fit faster), a wider 3D translation (0.6 m against 0.2 m: the test paths lie about 0.5 m from the
+    // training paths), sub-pixel 2D labels and eq. 1 soft-clamped at 0.5 m (gross errors pull less: 8.3
+    // against 9.3 cm at 3900 steps, item 34). About 13-14 minutes on two cores with bf16 (docs/benchmarks.md).
     o.preset = "cpu";
     o.width = 0.5;
+    o.levels = 4;
     o.batch_norm = true;
     o.input_width = 64;
     o.input_height = 48;
@@ -30,7 +34,7 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     o.schedule = "cosine";
     o.warmup_steps = 100;
     o.batch_size = 32;
-    o.max_steps = 5200;
+    o.max_steps = 12000;
     o.augmentation.translation_x_max = 0.1;
     o.augmentation.translation_y_max = 0.1;
     o.augmentation.rotation_max_deg = 10.0;
@@ -39,6 +43,7 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     o.augmentation.angle_max_deg = 20.0;
     o.augmentation.translation_max_m = 0.6;  // the nearest training view of a test view: a median 0.5 m away
     o.augmentation.subpixel_depth_ratio = 0.05;  // 2D labels on the sampled ray (docs/training.md item 23)
+    o.loss_clamp_m = 0.5;
     o.workers = 1;
     o.torch_threads = 1;
     o.replicas = 2;

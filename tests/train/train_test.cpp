@@ -37,6 +37,13 @@ std::vector<TrainEvent> run_session(TrainingSession& s) {
 TrainOptions tiny_options() {
   TrainOptions o = TrainOptions::preset_options("cpu");
   o.width = 0.25;  // small and on one thread: the tests' runs take seconds
+  // Table 1's 7 levels, as the tests' thresholds were set with (the preset's 4 at width 0.25 fit the tiny
+  // scene more slowly: 150 steps take the loss from 2.62 to 1.65 m, not below 60 %). The precision test
+  // below trains the preset's levels.
+  o.levels = 7;
+  // A short warm-up (the preset's 100 steps would be most of a short run).
+  o.warmup_steps = 10;
+  o.loss_clamp_m = 0;  // eq. 1: the losses compared below are eq. 1 either way
   o.replicas = 1;
   o.input_width = 64;
   o.input_height = 48;
@@ -66,6 +73,8 @@ TEST(train, presets_and_options_check) {
   EXPECT_DOUBLE_EQ(paper.learning_rate, 1e-4);
   EXPECT_DOUBLE_EQ(paper.epochs, 800);
   EXPECT_DOUBLE_EQ(paper.width, 1.0);
+  EXPECT_EQ(paper.levels, 7);  // exactly Table 1
+  EXPECT_DOUBLE_EQ(paper.loss_clamp_m, 0.0);  // eq. 1
   EXPECT_DOUBLE_EQ(paper.augmentation.p_3d, 0.5);
   // The paper's schedule: halved every 200 epochs.
   EXPECT_DOUBLE_EQ(paper.learning_rate_at(0, 1000, 160), 1e-4);
@@ -97,13 +106,15 @@ TEST(train, presets_and_options_check) {
   EXPECT_THROW(wider.merge_json(Json{{"augmentation", {{"scal_min", 1.0}}}}, "cfg"), Error);
 }
 
+// 250 steps: after 150 the loss stood at 57-61 % of the first (fp32 or bf16, channels-last or not: rounding
+// alone moved it across the 60 % bound); after 250 at 47-48 %.
 TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
   test::TempDir dir;
   fs::path scene = test::small_synthetic_scene("room", 64, 48, 24, 6, 11);
   TrainRequest req;
   req.scene_dir = scene;
   req.options = tiny_options();
-  req.options.max_steps = 150;
+  req.options.max_steps = 250;
   req.options.augment = false;
   req.options.batch_norm = true;
   req.options.width = 0.25;
@@ -157,7 +168,7 @@ TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
   }
   EXPECT_EQ(split_lines, static_cast<int>(losses.size()));
   Json model_json = load_json_file(req.out_dir / "model.json");
-  EXPECT_EQ(model_json["train"]["max_steps"], 150);
+  EXPECT_EQ(model_json["train"]["max_steps"], 250);
 
   // The evaluation keeps what `scr eval --dump` writes, and scores the ground-truth pose on the solver's grid.
   EvaluationOptions eo;
@@ -259,7 +270,8 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
   test::TempDir dir;
   fs::path scene = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
   auto train = [&](int replicas, int steps, const std::string& name, double ray_angle_weight = 0.0,
-                   std::vector<TrainEvent>* events_out = nullptr, const std::string& precision = "fp32") {
+                   std::vector<TrainEvent>* events_out = nullptr, const std::string& precision = "fp32",
+                   double loss_clamp_m = 0.0) {
     TrainRequest req;
     req.scene_dir = scene;
     req.options = tiny_options();
@@ -272,6 +284,7 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
     req.options.torch_threads = 1;
     req.options.ray_angle_weight = ray_angle_weight;
     req.options.precision = precision;  // fp32: the sums are exact up to float rounding
+    req.options.loss_clamp_m = loss_clamp_m;
     req.out_dir = dir.path() / name;
     TrainingSession s(req);
     auto events = run_session(s);
@@ -280,7 +293,8 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
     return Model::load(req.out_dir, "cpu");
   };
   Model init = train(1, 1, "init");  // one step: close to the initialisation
-  Model one = train(1, 6, "one");
+  std::vector<TrainEvent> eq1_events;
+  Model one = train(1, 6, "one", 0.0, &eq1_events);
   Model two = train(2, 6, "two");
   SceneOptions so;
   so.width = 64;
@@ -310,6 +324,24 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
       ++logged;
     }
   EXPECT_GT(logged, 0);
+  // With the soft clamp (the cpu preset's 0.5 m; the tiny runs' errors are larger, so most pixels are beyond
+  // it): other steps than eq. 1's, equal for both; the logged loss stays eq. 1 (the clamped one is smaller).
+  std::vector<TrainEvent> clamp_events;
+  Model clamp_one = train(1, 6, "clamp-one", 0.0, &clamp_events, "fp32", 0.5);
+  Model clamp_two = train(2, 6, "clamp-two", 0.0, nullptr, "fp32", 0.5);
+  const cv::Mat c1 = clamp_one.predict(f.color), c2 = clamp_two.predict(f.color);
+  std::printf("replicas with the soft clamp: differ by up to %.2e m; from eq. 1's steps by %.4f m\n",
+              cv::norm(c2, c1, cv::NORM_INF), cv::norm(c1, p1, cv::NORM_INF));
+  EXPECT_GT(cv::norm(c1, p1, cv::NORM_INF), 1e-2 * moved);
+  EXPECT_LT(cv::norm(c2, c1, cv::NORM_INF), 1e-3 * moved);
+  double first_clamped = 0, first_eq1 = 0;
+  for (const TrainEvent& e : clamp_events)
+    if (e.kind == TrainEvent::Kind::kStep && first_clamped == 0) first_clamped = e.loss;
+  for (const TrainEvent& e : eq1_events)
+    if (e.kind == TrainEvent::Kind::kStep && first_eq1 == 0) first_eq1 = e.loss;
+  // After 5 steps both log eq. 1 of nearly the same network (the clamped loss would be about half of it).
+  EXPECT_GT(first_eq1, 1.0);
+  EXPECT_NEAR(first_clamped, first_eq1, 0.15 * first_eq1);
   // In bf16 a share's convolutions round differently from the whole batch's (oneDNN blocks them by batch
   // size), so the two runs agree to bf16's rounding, not float's: measured 0.8 % of how far training moved
   // the prediction; bound 3 %.
@@ -328,6 +360,7 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
   bad.replicas = bad.batch_size + 1;
   EXPECT_THROW(bad.check(), Error);
   TrainOptions one_each = tiny_options();
+  one_each.levels = 7;  // the deepest layers 1x1
   one_each.batch_norm = true;
   one_each.batch_size = 2;
   one_each.replicas = 2;
@@ -339,6 +372,11 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
   }
   one_each.replicas = 1;
   EXPECT_NO_THROW(one_each.check());
+  one_each.replicas = 2;
+  one_each.levels = 4;  // the deepest layers 4x3: one image a share is enough
+  EXPECT_NO_THROW(one_each.check());
+  one_each.precision = "fp16";
+  EXPECT_THROW(one_each.check(), Error);
 }
 
 TEST(train, stop_writes_a_checkpoint) {
@@ -502,7 +540,7 @@ TEST(train, bf16_tiny_run_lowers_the_loss_as_fp32_does) {
     TrainRequest req;
     req.scene_dir = scene;
     req.options = tiny_options();
-    req.options.max_steps = 150;
+    req.options.max_steps = 250;
     req.options.augment = false;
     req.options.batch_norm = true;
     req.options.precision = precision;
@@ -526,7 +564,7 @@ TEST(train, bf16_tiny_run_lowers_the_loss_as_fp32_does) {
   ASSERT_EQ(l16.size(), l32.size());
   std::printf("tiny run: fp32 loss %.3f -> %.3f m, bf16 %.3f -> %.3f m\n", l32.front(), l32.back(), l16.front(), l16.back());
   EXPECT_LT(l16.back(), 0.6 * l16.front());
-  EXPECT_LT(l16.back(), 1.5 * l32.back());  // not far behind fp32 after the same 150 steps
+  EXPECT_LT(l16.back(), 1.5 * l32.back());  // not far behind fp32 after the same 250 steps
   EXPECT_NE(l16.back(), l32.back());        // and not fp32 under another name
 }
 
@@ -541,6 +579,7 @@ TEST(train, checkpoint_resumes_across_precisions) {
   req.scene_dir = scene;
   req.options = tiny_options();
   req.options.augment = false;
+  req.options.levels = TrainOptions::preset_options("cpu").levels;
   req.out_dir = dir.path() / "model";
   double first_loss = 0, last_loss = 0;
   for (auto [precision, steps] : std::vector<std::pair<std::string, int>>{{"bf16", 40}, {"fp32", 80}, {"bf16", 120}}) {

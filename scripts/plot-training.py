@@ -1,0 +1,66 @@
+#!/usr/bin/python3
+"""Accuracy against training time from `scr train` metrics logs (docs/images/training-curves.png).
+
+    scripts/plot-training.py OUT.png LABEL=MODEL_DIR [LABEL=MODEL_DIR ...]
+
+Reads each model folder's metrics.jsonl (its validation lines: elapsed_s, within_share,
+median_coord_error_m) and draws two panels against minutes of training: the share of validation frames
+within 5 cm / 5 deg and the median scene-coordinate error. Needs Debian's python3-matplotlib (a docs tool,
+not part of the build).
+"""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
+
+
+def validation_rows(model_dir):
+    path = os.path.join(model_dir, "metrics.jsonl")
+    rows = []
+    with open(path) as f:
+        for line in f:
+            j = json.loads(line)
+            if "val" in j:
+                rows.append((j["elapsed_s"] / 60.0, 100.0 * j["val"]["within_share"],
+                             100.0 * j["val"]["median_coord_error_m"], j["val"]["frames"]))
+    if not rows:
+        sys.exit(f"plot-training.py: {path}: no validation lines")
+    return rows
+
+
+def main():
+    if len(sys.argv) < 3 or any("=" not in a for a in sys.argv[2:]):
+        sys.exit(__doc__)
+    fig, (ax_share, ax_err) = plt.subplots(1, 2, figsize=(11, 4.2))
+    frames = set()
+    for arg in sys.argv[2:]:
+        label, model_dir = arg.split("=", 1)
+        rows = validation_rows(model_dir)
+        t = [r[0] for r in rows]
+        frames.update(r[3] for r in rows)
+        ax_share.plot(t, [r[1] for r in rows], marker="o", ms=3, label=label)
+        ax_err.plot(t, [r[2] for r in rows], marker="o", ms=3, label=label)
+    n = "/".join(str(f) for f in sorted(frames))
+    ax_share.set(xlabel="training time (min)", ylabel="% within 5 cm / 5 deg",
+                 title=f"validation: {n} test frames, network + RANSAC/PnP")
+    ax_err.set(xlabel="training time (min)", ylabel="median coordinate error (cm)", yscale="log",
+               title="median scene-coordinate error")
+    ax_err.set_yticks([5, 10, 20, 50])
+    ax_err.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax_err.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    for ax in (ax_share, ax_err):
+        ax.grid(True, alpha=0.3)
+        ax.axvline(15, color="grey", ls=":", lw=1)
+    ax_err.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(sys.argv[1], dpi=100)
+    print(f"wrote {sys.argv[1]}")
+
+
+if __name__ == "__main__":
+    main()
