@@ -29,11 +29,17 @@ int cmd_train(int argc, char** argv) {
   Args args("train", "Train the full-frame Coordinate CNN for one scene (Adam, masked Euclidean loss, 2D + 3D augmentation).");
   args.option("scene", "DIR", "scene folder (7-Scenes layout)")
       .option("out", "MODEL_DIR", "model folder: model.json, weights.pt, checkpoint.pt, metrics.jsonl")
-      .option("preset", "NAME", "paper (the paper's schedule: width 1, 640x480, batch 16, 800 epochs) or cpu (minutes on a laptop CPU, see docs/training.md)", "cpu")
-      .option("config", "FILE", "training config JSON applied over the preset (keys as in the saved model.json 'train')")
+      .option("preset", "NAME",
+              "paper (the paper's schedule: width 1, 640x480, batch 16, 800 epochs) or cpu (minutes on a laptop CPU, "
+              "see docs/training.md)",
+              "cpu")
+      .option("config", "FILE",
+              "training config JSON applied over the preset (keys as in the saved model.json 'train')")
       .flag("no-augment", "train without augmentation (the paper's 'noaug' ablation)")
       .flag("resume", "continue from MODEL_DIR's checkpoint (same step, schedule and optimiser state)")
-      .option("init", "MODEL_DIR", "start a new run from this model's weights, BatchNorm statistics and scene centre (same width and BatchNorm; the input size may differ; ignored by --resume once a checkpoint exists)")
+      .option("init", "MODEL_DIR",
+              "start a new run from this model's weights, BatchNorm statistics and scene centre (same width and "
+              "BatchNorm; the input size may differ; ignored by --resume once a checkpoint exists)")
       .option("device", "NAME", "cpu | cuda | auto (cuda when available); over the config's 'device'", "auto")
       .option("steps", "N", "run length in steps (overrides epochs)")
       .option("epochs", "N", "run length in epochs")
@@ -42,16 +48,24 @@ int cmd_train(int argc, char** argv) {
       .option("width", "X", "network width multiplier (1 = the paper's)")
       .option("input", "WxH", "network input resolution")
       .option("batch-norm", "0|1", "BatchNorm after each layer (not in the paper)")
-      .option("ray-angle-weight", "X", "add X times the mean ray angle error (pixels of each sample's image) to the loss (metres per pixel; 0 = eq. 1 only, the paper's; docs/training.md)")
-      .option("loss-clamp", "M", "soft clamp of eq. 1: a pixel's error d counts as d up to M metres and as sqrt(M d) beyond, so gross errors pull less (0 = eq. 1, the paper's)")
-      .option("precision", "NAME", "fp32 | bf16 | auto: bf16 = autocast (bf16 convolutions, float32 weights, Adam state, loss and output layer); auto = bf16 where the CPU reports avx512_bf16 or amx_bf16, fp32 elsewhere and on cuda")
+      .option("ray-angle-weight", "X",
+              "add X times the mean ray angle error (pixels of each sample's image) to the loss (metres per pixel; 0 = "
+              "eq. 1 only, the paper's; docs/training.md)")
+      .option("loss-clamp", "M",
+              "soft clamp of eq. 1: a pixel's error d counts as d up to M metres and as sqrt(M d) beyond, so gross "
+              "errors pull less (0 = eq. 1, the paper's)")
+      .option("precision", "NAME",
+              "fp32 | bf16 | auto: bf16 = autocast (bf16 convolutions, float32 weights, Adam state, loss and output "
+              "layer); auto = bf16 where the CPU reports avx512_bf16 or amx_bf16, fp32 elsewhere and on cuda")
       .option("levels", "N", "encoder-decoder levels, 1-7 (7 = the paper's Table 1; fewer leave the deepest out)")
       .option("workers", "N", "data / augmentation threads")
       .option("threads", "N", "LibTorch intra-op threads (0 = default)")
       .option("replicas", "N", "CPU data parallel: network copies, one thread each, sharing the batch (1 = none)")
       .option("validate-every", "N", "steps between validations")
       .option("seed", "N", "seed for initialisation, frame order and augmentation")
-      .flag("print-config", "print the training options the preset, --config and flags resolve to (JSON, as --config reads it and model.json saves it) and exit; needs no --scene or --out");
+      .flag("print-config",
+            "print the training options the preset, --config and flags resolve to (JSON, as --config reads it and "
+            "model.json saves it) and exit; needs no --scene or --out");
   add_scene_options(args, false);
   char note[512];
   std::snprintf(note, sizeof note,
@@ -59,8 +73,8 @@ int cmd_train(int argc, char** argv) {
                 "%dx%d, batch %d over %d replicas of %d thread(s), %d steps, Adam %.2g with cosine decay, precision "
                 "%s (this CPU: %s), augmentation ranges of its own (docs/training.md).",
                 cpu.width, cpu.batch_norm ? " with BatchNorm" : "", cpu.levels, cpu.input_width, cpu.input_height,
-                cpu.batch_size, cpu.replicas, cpu.torch_threads, cpu.max_steps, cpu.learning_rate, cpu.precision.c_str(),
-                resolve_precision(cpu.precision, "cpu").c_str());
+                cpu.batch_size, cpu.replicas, cpu.torch_threads, cpu.max_steps, cpu.learning_rate,
+                cpu.precision.c_str(), resolve_precision(cpu.precision, "cpu").c_str());
   args.note(note);
   if (!args.parse(argc, argv)) return 0;
   TrainOptions o = TrainOptions::preset_options(args.get("preset"));
@@ -171,13 +185,26 @@ int cmd_train(int argc, char** argv) {
 
 int cmd_eval(int argc, char** argv) {
   Args args("eval", "Localise a scene's test frames with a model (network + RANSAC/PnP) and print the paper's tables.");
-  args.option("scene", "DIR", "scene folder").option("model", "MODEL_DIR", "model folder made by scr train")
-      .option("out", "DIR", "write frames.csv, summary.txt/.json, poses.txt (7-Scenes pseudo-GT evaluation format) and coordinates.csv (per frame: median coordinate error, inliers of the estimate and of the ground-truth pose)")
-      .option("report", "DIR", "also write the cumulative error histograms (Figure 3) and the coordinate error histogram (Figure 4) as PNG")
+  args.option("scene", "DIR", "scene folder")
+      .option("model", "MODEL_DIR", "model folder made by scr train")
+      .option(
+          "out", "DIR",
+          "write frames.csv, summary.txt/.json, poses.txt (7-Scenes pseudo-GT evaluation format) and coordinates.csv "
+          "(per frame: median coordinate error, inliers of the estimate and of the ground-truth pose)")
+      .option(
+          "report", "DIR",
+          "also write the cumulative error histograms (Figure 3) and the coordinate error histogram (Figure 4) as PNG")
       .option("frames", "N", "evaluate this many test frames, evenly spaced (0 = all)", "0")
-      .option("dump", "DIR", "also write each frame's predicted and ground-truth coordinates (SEQ/FRAME.pred.npy, .gt.npy, at the network's size) and SEQ/FRAME.json: the poses (world_from_cam, 4x4 row-major), errors, inliers and intrinsics (camera: the coordinates', image_camera: the original image's)")
+      .option("dump", "DIR",
+              "also write each frame's predicted and ground-truth coordinates (SEQ/FRAME.pred.npy, .gt.npy, at the "
+              "network's size) and SEQ/FRAME.json: the poses (world_from_cam, 4x4 row-major), errors, inliers and "
+              "intrinsics (camera: the coordinates', image_camera: the original image's)")
       .option("device", "NAME", "cpu | cuda | auto", "auto")
-      .option("precision", "NAME", "model | fp32 | bf16 | auto: the network's arithmetic; model = the one its training used (model.json), fp32 where that is bf16 and this CPU lacks it; auto = bf16 where the CPU reports bf16 support, fp32 elsewhere and on cuda", "model");
+      .option("precision", "NAME",
+              "model | fp32 | bf16 | auto: the network's arithmetic; model = the one its training used (model.json), "
+              "fp32 where that is bf16 and this CPU lacks it; auto = bf16 where the CPU reports bf16 support, fp32 "
+              "elsewhere and on cuda",
+              "model");
   add_solver_options(args);
   add_scene_options(args, false);
   if (!args.parse(argc, argv)) return 0;
@@ -302,7 +329,8 @@ int cmd_bench_net(int argc, char** argv) {
     variants = {NetVariant{"fp32", false, 7}, NetVariant{"bf16", false, 7}};
   } else {
     variants = {NetVariant{"fp32", false, 7}, NetVariant{"fp32", true, 7}};
-    if (cpu_features().bf16()) variants.insert(variants.end(), {NetVariant{"bf16", false, 7}, NetVariant{"bf16", true, 7}});
+    if (cpu_features().bf16())
+      variants.insert(variants.end(), {NetVariant{"bf16", false, 7}, NetVariant{"bf16", true, 7}});
   }
   std::printf("CPU bf16 support: %s\n", cpu_features().describe().c_str());
   TimingStats patch = time_patch_forward(1600, 200, device, std::max(1, runs / 2));
@@ -311,11 +339,16 @@ int cmd_bench_net(int argc, char** argv) {
   for (const NetVariant& v : variants) {
     TimingStats full = time_full_frame_forward(1.0, 640, 480, device, runs, v);
     if (full_fp32_ms == 0) full_fp32_ms = full.median_ms;
-    std::printf("%-52s %10.1f %10.1f\n", ("full-frame CoordNet, 640x480, width 1, " + v.label()).c_str(), full.median_ms,
-                full.p90_ms);
-    rows.push_back({{"figure", "forward_full_frame_640x480"}, {"variant", v.label()}, {"precision", v.precision},
-                    {"channels_last", v.channels_last}, {"device", device}, {"threads", threads},
-                    {"median_ms", full.median_ms}, {"p90_ms", full.p90_ms}});
+    std::printf("%-52s %10.1f %10.1f\n", ("full-frame CoordNet, 640x480, width 1, " + v.label()).c_str(),
+                full.median_ms, full.p90_ms);
+    rows.push_back({{"figure", "forward_full_frame_640x480"},
+                    {"variant", v.label()},
+                    {"precision", v.precision},
+                    {"channels_last", v.channels_last},
+                    {"device", device},
+                    {"threads", threads},
+                    {"median_ms", full.median_ms},
+                    {"p90_ms", full.p90_ms}});
   }
   std::printf("%-52s %10.1f %10.1f\n", "patch network, 1600 patches of 42x42, fp32", patch.median_ms, patch.p90_ms);
   std::printf("%-52s %10.1fx\n", "full-frame speed-up (fp32)", patch.median_ms / full_fp32_ms);
@@ -336,9 +369,15 @@ int cmd_bench_net(int argc, char** argv) {
       std::snprintf(label, sizeof label, "%s: width %.2g%s, %dx%d, batch %d, %s", name, o.width,
                     o.batch_norm ? " BN" : "", o.input_width, o.input_height, o.batch_size, v.label().c_str());
       std::printf("%-52s %10.1f %10.1f\n", label, t.median_ms, o.batch_size * 1000.0 / t.median_ms);
-      rows.push_back({{"figure", std::string("train_step_") + name}, {"variant", v.label()}, {"precision", v.precision},
-                      {"channels_last", v.channels_last}, {"levels", v.levels}, {"device", device},
-                      {"threads", threads}, {"median_ms", t.median_ms}, {"images_per_s", o.batch_size * 1000.0 / t.median_ms}});
+      rows.push_back({{"figure", std::string("train_step_") + name},
+                      {"variant", v.label()},
+                      {"precision", v.precision},
+                      {"channels_last", v.channels_last},
+                      {"levels", v.levels},
+                      {"device", device},
+                      {"threads", threads},
+                      {"median_ms", t.median_ms},
+                      {"images_per_s", o.batch_size * 1000.0 / t.median_ms}});
     }
   }
   std::printf("(one network on %d thread(s); a preset's replicas are not modelled: scr train logs its steps/s)\n", threads);

@@ -72,10 +72,14 @@ int cmd_localize(int argc, char** argv) {
             "outliers, stand in for the network: a check of the whole second stage.");
   args.positional("IMAGE", "images to localise with --model (colour PNG/JPEG)", false, true)
       .flag("oracle", "use ground-truth scene coordinates instead of a network")
-      .option("model", "MODEL_DIR", "network mode: a model folder made by scr train; poses are printed in the pose-file format")
+      .option("model", "MODEL_DIR",
+              "network mode: a model folder made by scr train; poses are printed in the pose-file format")
       .option("device", "NAME", "network mode: cpu | cuda | auto", "auto")
-      .option("precision", "NAME", "network mode: model | fp32 | bf16 | auto (model: as the model was trained, see scr eval --help)", "model")
-      .option("intrinsics", "FX,FY,CX,CY", "network mode: the images' colour intrinsics (default: --scene's camera, else 7-Scenes' 525,525,320,240)")
+      .option("precision", "NAME",
+              "network mode: model | fp32 | bf16 | auto (model: as the model was trained, see scr eval --help)",
+              "model")
+      .option("intrinsics", "FX,FY,CX,CY",
+              "network mode: the images' colour intrinsics (default: --scene's camera, else 7-Scenes' 525,525,320,240)")
       .option("scene", "DIR", "scene folder (7-Scenes layout); its test split is localised")
       .option("noise-px", "S", "oracle: Gaussian noise (sigma) on the pixels, original image pixels", "0")
       .option("noise-m", "S", "oracle: Gaussian noise (sigma, per axis) on the scene points, metres", "0")

@@ -51,7 +51,7 @@ std::string NetVariant::label() const {
 TimingStats time_full_frame_forward(double width, int width_px, int height_px, const std::string& device, int runs,
                                     const NetVariant& v) {
   torch::Device d = to_device(device);
-  const bool bf16 = resolve_precision(v.precision, resolve_device(device)) == "bf16";
+  const bool bf16 = resolve_precision(v.precision, d.is_cuda() ? "cuda" : "cpu") == "bf16";
   net::CoordNet model(width, false, v.levels);
   model->to(d);
   net::set_channels_last(*model, v.channels_last);
@@ -79,10 +79,10 @@ TimingStats time_patch_forward(int patches, int chunk, const std::string& device
   });
 }
 
-TimingStats time_train_step(double width, bool batch_norm, int width_px, int height_px, int batch, const std::string& device,
-                            int runs, const NetVariant& v) {
+TimingStats time_train_step(double width, bool batch_norm, int width_px, int height_px, int batch,
+                            const std::string& device, int runs, const NetVariant& v) {
   torch::Device d = to_device(device);
-  const bool bf16 = resolve_precision(v.precision, resolve_device(device)) == "bf16";
+  const bool bf16 = resolve_precision(v.precision, d.is_cuda() ? "cuda" : "cpu") == "bf16";
   net::CoordNet model(width, batch_norm, v.levels);
   model->to(d);
   net::set_channels_last(*model, v.channels_last);

@@ -28,8 +28,8 @@ TimingStats time_full_frame_forward(double width, int width_px, int height_px, c
 // Forward of the patch network on `patches` 42x42 patches, processed in chunks of `chunk` (memory).
 TimingStats time_patch_forward(int patches, int chunk, const std::string& device, int runs);
 // One training step (forward, masked loss, backward, Adam) of one CoordNet at batch x width_px x height_px.
-TimingStats time_train_step(double width, bool batch_norm, int width_px, int height_px, int batch, const std::string& device,
-                            int runs, const NetVariant& variant = {});
+TimingStats time_train_step(double width, bool batch_norm, int width_px, int height_px, int batch,
+                            const std::string& device, int runs, const NetVariant& variant = {});
 // Parameters of CoordNet at a width, and of the patch network.
 int64_t coord_net_parameters(double width);
 int64_t patch_net_parameters();

@@ -48,9 +48,10 @@ CoordNetImpl::CoordNetImpl(double width, bool batch_norm, int levels) {
   // conv{k}b; its channels are Table 1's for that level (dec[6 - k]).
   for (int k = levels - 1; k >= 0; --k) {
     const int c = dec[6 - k];
-    upconv_.push_back(register_module(
-        "upconv" + std::to_string(k),
-        torch::nn::ConvTranspose2d(torch::nn::ConvTranspose2dOptions(in, c, 3).stride(2).padding(1).output_padding(1))));
+    upconv_.push_back(
+        register_module("upconv" + std::to_string(k),
+                        torch::nn::ConvTranspose2d(
+                            torch::nn::ConvTranspose2dOptions(in, c, 3).stride(2).padding(1).output_padding(1))));
     int skip = k >= 1 ? enc[k - 1] : 0;
     iconv_.push_back(register_module("iconv" + std::to_string(k), conv(c + skip, c, 3, 1)));
     if (batch_norm) {
@@ -77,8 +78,8 @@ torch::Tensor CoordNetImpl::forward(const torch::Tensor& x) {
     } else {
       // oneDNN 2.6 (Debian's LibTorch 1.13) computes the bf16 weight gradient of a stride-2 convolution
       // whose input is one pixel wide wrongly (up to 1e35 or NaN, AMX and AVX-512 kernels alike; measured,
-      // docs/training.md item 33): such a layer (conv7a at 64x48) runs in float32. Without autocast the
-      // guard and the cast change nothing.
+      // docs/training.md item 33; one pixel high measured right, kept out too): such a layer (conv7a at
+      // 64x48) runs in float32. Without autocast the guard and the cast change nothing.
       c10::impl::ExcludeDispatchKeyGuard no_autocast(c10::autocast_dispatch_keyset);
       y = conv_a_[i]->forward(y.to(torch::kFloat32));
     }
@@ -109,10 +110,14 @@ namespace {
 bool autocast_enabled(bool cuda) { return at::autocast::is_autocast_enabled(cuda ? at::kCUDA : at::kCPU); }
 void set_autocast_enabled(bool cuda, bool on) { at::autocast::set_autocast_enabled(cuda ? at::kCUDA : at::kCPU, on); }
 at::ScalarType autocast_dtype(bool cuda) { return at::autocast::get_autocast_dtype(cuda ? at::kCUDA : at::kCPU); }
-void set_autocast_dtype(bool cuda, at::ScalarType t) { at::autocast::set_autocast_dtype(cuda ? at::kCUDA : at::kCPU, t); }
+void set_autocast_dtype(bool cuda, at::ScalarType t) {
+  at::autocast::set_autocast_dtype(cuda ? at::kCUDA : at::kCPU, t);
+}
 #else
 bool autocast_enabled(bool cuda) { return cuda ? at::autocast::is_enabled() : at::autocast::is_cpu_enabled(); }
-void set_autocast_enabled(bool cuda, bool on) { cuda ? at::autocast::set_enabled(on) : at::autocast::set_cpu_enabled(on); }
+void set_autocast_enabled(bool cuda, bool on) {
+  cuda ? at::autocast::set_enabled(on) : at::autocast::set_cpu_enabled(on);
+}
 at::ScalarType autocast_dtype(bool cuda) {
   return cuda ? at::autocast::get_autocast_gpu_dtype() : at::autocast::get_autocast_cpu_dtype();
 }
@@ -168,21 +173,28 @@ PatchNetImpl::PatchNetImpl() {
 
 torch::Tensor PatchNetImpl::forward(const torch::Tensor& patches) { return head_->forward(features_->forward(patches)); }
 
-torch::Tensor masked_euclidean_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask) {
+torch::Tensor pixel_distances(const torch::Tensor& pred, const torch::Tensor& target) {
   // sqrt with a small epsilon: the gradient of ||.|| at 0 is undefined.
-  torch::Tensor dist = torch::sqrt((pred - target).pow(2).sum(1, /*keepdim=*/true) + 1e-8);
-  torch::Tensor valid = mask.sum().clamp_min(1.0);
-  return (dist * mask).sum() / valid;
+  return torch::sqrt((pred - target).pow(2).sum(1, /*keepdim=*/true) + 1e-8);
 }
 
-torch::Tensor masked_soft_clamped_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
-                                       double clamp_m) {
-  if (clamp_m <= 0) return masked_euclidean_loss(pred, target, mask);
-  torch::Tensor dist = torch::sqrt((pred - target).pow(2).sum(1, /*keepdim=*/true) + 1e-8);
+torch::Tensor soft_clamp(const torch::Tensor& dist, double clamp_m) {
+  if (clamp_m <= 0) return dist;
   // sqrt(c d) >= d exactly where d <= c: the minimum is d below the clamp and sqrt(c d) above it.
-  torch::Tensor soft = torch::minimum(dist, torch::sqrt(dist * clamp_m));
-  torch::Tensor valid = mask.sum().clamp_min(1.0);
-  return (soft * mask).sum() / valid;
+  return torch::minimum(dist, torch::sqrt(dist * clamp_m));
+}
+
+torch::Tensor masked_mean(const torch::Tensor& per_pixel, const torch::Tensor& mask) {
+  return (per_pixel * mask).sum() / mask.sum().clamp_min(1.0);
+}
+
+torch::Tensor masked_euclidean_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask) {
+  return masked_mean(pixel_distances(pred, target), mask);
+}
+
+torch::Tensor masked_soft_clamped_loss(const torch::Tensor& pred, const torch::Tensor& target,
+                                       const torch::Tensor& mask, double clamp_m) {
+  return masked_mean(soft_clamp(pixel_distances(pred, target), clamp_m), mask);
 }
 
 torch::Tensor masked_ray_angle_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
@@ -191,8 +203,7 @@ torch::Tensor masked_ray_angle_loss(const torch::Tensor& pred, const torch::Tens
   // Unit rays; the epsilon keeps a prediction on the camera centre finite (its ray is then arbitrary).
   auto unit = [](const torch::Tensor& v) { return v / torch::sqrt(v.pow(2).sum(1, /*keepdim=*/true) + 1e-12); };
   const torch::Tensor chord = torch::sqrt((unit(pred - c) - unit(target - c)).pow(2).sum(1, /*keepdim=*/true) + 1e-12);
-  const torch::Tensor valid = mask.sum().clamp_min(1.0);
-  return (chord * focal_px.view({-1, 1, 1, 1}) * mask).sum() / valid;
+  return masked_mean(chord * focal_px.view({-1, 1, 1, 1}), mask);
 }
 
 int64_t parameter_count(const torch::nn::Module& module) {

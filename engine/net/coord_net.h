@@ -24,8 +24,9 @@ namespace scr::net {
 // decoder starts at upconv{levels - 1}, so at 64x48 input levels = 5 drops conv6-conv7 and upconv6-upconv5,
 // which run at 1x1 pixels there. The layer names of the levels kept are those of Table 1.
 //
-// Under bf16 autocast (AutocastScope) every layer but coord_pred runs in bf16; coord_pred runs in float32 so
-// that the coordinates are not rounded to bf16's 8 significant bits (1.6 cm steps at 2-4 m).
+// Under bf16 autocast (AutocastScope) every layer runs in bf16 but coord_pred, in float32 so that the
+// coordinates are not rounded to bf16's 8 significant bits (1.6 cm steps at 2-4 m), and a stride-2 layer on
+// an input one pixel wide or high (a oneDNN 2.6 bug, coord_net.cpp).
 class CoordNetImpl : public torch::nn::Module {
  public:
   // batch_norm: a BatchNorm after every convolution but coord_pred (not in the paper; an option for fast
@@ -81,6 +82,13 @@ class AutocastScope {
 // unchanged.
 void set_channels_last(torch::nn::Module& module, bool channels_last);
 
+// Per pixel ||pred - target||_2 (B x 1 x H x W, metres; differentiable at 0).
+torch::Tensor pixel_distances(const torch::Tensor& pred, const torch::Tensor& target);
+// d up to clamp_m, sqrt(clamp_m * d) beyond (clamp_m <= 0: d itself); see masked_soft_clamped_loss.
+torch::Tensor soft_clamp(const torch::Tensor& dist, double clamp_m);
+// Mean of a B x 1 x H x W value over the mask's valid pixels (0 where there are none).
+torch::Tensor masked_mean(const torch::Tensor& per_pixel, const torch::Tensor& mask);
+
 // Mean over valid pixels of ||pred - target||_2 (eq. 1). pred, target: B x 3 x H x W; mask: B x 1 x H x W
 // (1 valid, 0 invalid). Invalid pixels contribute no gradient (target NaNs must be zeroed by the caller).
 torch::Tensor masked_euclidean_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask);
@@ -88,8 +96,8 @@ torch::Tensor masked_euclidean_loss(const torch::Tensor& pred, const torch::Tens
 // eq. 1 with a soft clamp: a pixel's distance d counts as d up to clamp_m and as sqrt(clamp_m * d) beyond
 // (continuous, with half the slope at clamp_m and a pull that fades as 1 / sqrt(d): gross errors pull less,
 // as in DSAC*'s reprojection loss). Not in the paper; clamp_m <= 0 is eq. 1 itself.
-torch::Tensor masked_soft_clamped_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
-                                       double clamp_m);
+torch::Tensor masked_soft_clamped_loss(const torch::Tensor& pred, const torch::Tensor& target,
+                                       const torch::Tensor& mask, double clamp_m);
 
 // Mean over valid pixels of focal_px * || u(pred - cam_centre) - u(target - cam_centre) ||_2, u(v) = v / ||v||:
 // the chord between the rays from the sample's camera centre to the predicted and to the true coordinate,

@@ -194,13 +194,12 @@ Model Model::load(const fs::path& dir, const std::string& device, const std::str
   if (!j.contains("model")) fail(json_path.string(), "no 'model' section (not a scr model folder?)");
   ModelConfig config = ModelConfig::from_json(j["model"], json_path.string());
   Model m = create(config, device);
-  std::string asked = precision;
   if (precision == "model") {
-    asked = j.value("precision", std::string("fp32"));
-    if (asked != "bf16") asked = "fp32";
-    if (asked == "bf16" && !m.impl_->device.is_cuda() && !cpu_features().bf16()) asked = "fp32";
+    const bool bf16_here = m.impl_->device.is_cuda() || cpu_features().bf16();
+    m.set_precision(j.value("precision", std::string("fp32")) == "bf16" && bf16_here ? "bf16" : "fp32");
+  } else {
+    m.set_precision(precision);
   }
-  m.set_precision(asked);
   if (!fs::exists(weights)) fail(weights.string(), "weights file not found");
   // Module::load replaces tensors whatever their shape, so the shapes are checked against the architecture.
   std::vector<std::pair<std::string, std::vector<int64_t>>> expected;

@@ -41,7 +41,8 @@ bool cuda_available();
 std::string resolve_precision(const std::string& name, const std::string& device,
                               const CpuFeatures& cpu = cpu_features());
 // One line for logs: "bf16 (auto: the CPU reports avx512_bf16 amx_bf16)", "fp32 (asked for)", ...
-std::string describe_precision(const std::string& asked, const std::string& resolved, const CpuFeatures& cpu = cpu_features());
+std::string describe_precision(const std::string& asked, const std::string& resolved,
+                               const CpuFeatures& cpu = cpu_features());
 
 class Model {
  public:

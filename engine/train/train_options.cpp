@@ -15,8 +15,8 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
   }
   if (name == "cpu") {
     // Measured on a 2-core CPU (docs/training.md): the paper's network at half width with BatchNorm and its
-    // first 4 of 7 levels (at 64x48 the deeper ones run at 2x2 and 1x1 pixels and held 92 % of the weights:
-    // leaving them out trains 2.8x as many steps a second and fits better per second, item 33), at 64x48
+    // first 4 of 7 levels (at 64x48 the deeper ones run at 2x2 and 1x1 pixels and held 93 % of the weights:
+    // leaving them out trains about 3x as many steps a second and fits better per second, item 33), at 64x48
     // (the solver still gets 40 x 40 correspondences in original pixel units), bf16 where the CPU has it
     // (precision auto), many small images per step rather than few large ones, a short warm-up and a cosine
     // decay from a high rate, two replicas of one LibTorch thread each (data parallel: intra-op threads do
@@ -100,22 +100,39 @@ void TrainOptions::check() const {
 }
 
 Json TrainOptions::to_json() const {
-  return {{"preset", preset},           {"width", width},           {"batch_norm", batch_norm},
-          {"levels", levels},           {"input_width", input_width}, {"input_height", input_height},
-          {"learning_rate", learning_rate}, {"beta1", beta1},
-          {"beta2", beta2},             {"eps", eps},
-          {"schedule", schedule},       {"lr_decay", lr_decay},
-          {"lr_decay_epochs", lr_decay_epochs}, {"lr_min_factor", lr_min_factor},
-          {"warmup_steps", warmup_steps}, {"batch_size", batch_size},
-          {"epochs", epochs},           {"max_steps", max_steps},
-          {"ray_angle_weight", ray_angle_weight}, {"loss_clamp_m", loss_clamp_m},
-          {"precision", precision},     {"channels_last", channels_last},
-          {"augment", augment},         {"augmentation", augmentation.to_json()},
-          {"workers", workers},         {"prefetch", prefetch},
-          {"torch_threads", torch_threads}, {"replicas", replicas},
+  return {{"preset", preset},
+          {"width", width},
+          {"batch_norm", batch_norm},
+          {"levels", levels},
+          {"input_width", input_width},
+          {"input_height", input_height},
+          {"learning_rate", learning_rate},
+          {"beta1", beta1},
+          {"beta2", beta2},
+          {"eps", eps},
+          {"schedule", schedule},
+          {"lr_decay", lr_decay},
+          {"lr_decay_epochs", lr_decay_epochs},
+          {"lr_min_factor", lr_min_factor},
+          {"warmup_steps", warmup_steps},
+          {"batch_size", batch_size},
+          {"epochs", epochs},
+          {"max_steps", max_steps},
+          {"ray_angle_weight", ray_angle_weight},
+          {"loss_clamp_m", loss_clamp_m},
+          {"precision", precision},
+          {"channels_last", channels_last},
+          {"augment", augment},
+          {"augmentation", augmentation.to_json()},
+          {"workers", workers},
+          {"prefetch", prefetch},
+          {"torch_threads", torch_threads},
+          {"replicas", replicas},
           {"log_every", log_every},
-          {"validate_every", validate_every}, {"validation_frames", validation_frames},
-          {"checkpoint_every", checkpoint_every}, {"seed", seed},
+          {"validate_every", validate_every},
+          {"validation_frames", validation_frames},
+          {"checkpoint_every", checkpoint_every},
+          {"seed", seed},
           {"device", device}};
 }
 

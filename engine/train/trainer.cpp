@@ -421,11 +421,13 @@ void TrainingSession::run(Job& job) {
   };
   // With loss_clamp_m the optimised term is the soft-clamped eq. 1 and the logged one eq. 1 itself.
   auto loss_of = [&](const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
-                     const torch::Tensor& cam_centres, const torch::Tensor& focals_px, double weight, LossParts& parts) {
-    torch::Tensor loss = net::masked_soft_clamped_loss(pred, target, mask, o.loss_clamp_m);
+                     const torch::Tensor& cam_centres, const torch::Tensor& focals_px, double weight,
+                     LossParts& parts) {
+    const torch::Tensor dist = net::pixel_distances(pred, target);  // once, for both terms
+    torch::Tensor loss = net::masked_mean(net::soft_clamp(dist, o.loss_clamp_m), mask);
     if (o.loss_clamp_m > 0) {
       torch::NoGradGuard no_grad;
-      parts.euclidean_m = weight * net::masked_euclidean_loss(pred, target, mask).item<double>();
+      parts.euclidean_m = weight * net::masked_mean(dist, mask).item<double>();
     } else {
       parts.euclidean_m = weight * loss.item<double>();
     }
@@ -438,7 +440,7 @@ void TrainingSession::run(Job& job) {
   };
   // The network's forward in the model's precision (bf16: autocast on the calling thread, which is
   // thread-local state, so each replica's thread sets it for its own forward); the output is float32.
-  auto predict = [&](net::CoordNet& m, const torch::Tensor& x) {
+  auto forward_in_precision = [&](net::CoordNet& m, const torch::Tensor& x) {
     net::AutocastScope autocast(impl.device, impl.bf16());
     return m->forward(x);
   };
@@ -448,7 +450,7 @@ void TrainingSession::run(Job& job) {
                               const torch::Tensor& cam_centres, const torch::Tensor& focals_px) {
     LossParts total;
     if (copies.empty()) {
-      loss_of(predict(impl.net, x), target, mask, cam_centres, focals_px, 1.0, total).backward();
+      loss_of(forward_in_precision(impl.net, x), target, mask, cam_centres, focals_px, 1.0, total).backward();
       return total;
     }
     const int64_t n = static_cast<int64_t>(copies.size()) + 1;
@@ -467,7 +469,7 @@ void TrainingSession::run(Job& job) {
           for (auto& p : copy_params[i - 1]) p.mutable_grad() = torch::Tensor();
         // The loss is a mean over the share's valid pixels: weigh it by the share's part.
         const double w = std::max(1.0, ms[i].sum().item<double>()) / valid_total;
-        loss_of(predict(m, xs[i]), ts[i], ms[i], cs[i], fs[i], w, parts[i]).backward();
+        loss_of(forward_in_precision(m, xs[i]), ts[i], ms[i], cs[i], fs[i], w, parts[i]).backward();
       } catch (...) {
         errors[i] = std::current_exception();
       }

@@ -58,6 +58,20 @@ TrainOptions tiny_options() {
   return o;
 }
 
+// The tiny fitting run of the two tests below: 250 steps without augmentation, BatchNorm on. 250 steps: after
+// 150 the loss stood at 57-61 % of the first (fp32 or bf16, channels-last or not: rounding alone moved it
+// across the tests' 60 % bound); after 250 at 47-48 %.
+TrainRequest tiny_fit_request(const fs::path& scene, const fs::path& out_dir) {
+  TrainRequest req;
+  req.scene_dir = scene;
+  req.options = tiny_options();
+  req.options.max_steps = 250;
+  req.options.augment = false;
+  req.options.batch_norm = true;
+  req.out_dir = out_dir;
+  return req;
+}
+
 std::vector<std::string> metric_lines(const fs::path& dir) {
   std::ifstream in(dir / "metrics.jsonl");
   std::vector<std::string> lines;
@@ -106,19 +120,10 @@ TEST(train, presets_and_options_check) {
   EXPECT_THROW(wider.merge_json(Json{{"augmentation", {{"scal_min", 1.0}}}}, "cfg"), Error);
 }
 
-// 250 steps: after 150 the loss stood at 57-61 % of the first (fp32 or bf16, channels-last or not: rounding
-// alone moved it across the 60 % bound); after 250 at 47-48 %.
 TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
   test::TempDir dir;
   fs::path scene = test::small_synthetic_scene("room", 64, 48, 24, 6, 11);
-  TrainRequest req;
-  req.scene_dir = scene;
-  req.options = tiny_options();
-  req.options.max_steps = 250;
-  req.options.augment = false;
-  req.options.batch_norm = true;
-  req.options.width = 0.25;
-  req.out_dir = dir.path() / "model";
+  TrainRequest req = tiny_fit_request(scene, dir.path() / "model");
   TrainingSession s(req);
   auto events = run_session(s);
   ASSERT_EQ(events.back().kind, TrainEvent::Kind::kFinished) << events.back().message;
@@ -537,14 +542,8 @@ TEST(train, bf16_tiny_run_lowers_the_loss_as_fp32_does) {
   test::TempDir dir;
   fs::path scene = test::small_synthetic_scene("room", 64, 48, 24, 6, 11);
   auto run = [&](const std::string& precision, std::vector<double>& losses) {
-    TrainRequest req;
-    req.scene_dir = scene;
-    req.options = tiny_options();
-    req.options.max_steps = 250;
-    req.options.augment = false;
-    req.options.batch_norm = true;
+    TrainRequest req = tiny_fit_request(scene, dir.path() / precision);
     req.options.precision = precision;
-    req.out_dir = dir.path() / precision;
     TrainingSession s(req);
     auto events = run_session(s);
     EXPECT_EQ(events.back().kind, TrainEvent::Kind::kFinished) << events.back().message;
