@@ -2,7 +2,25 @@
 # All come from Debian bookworm packages (scripts/install-deps.sh); nothing is downloaded at build time.
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
+# OpenCV: its CMake package where it is installed whole (Debian's libopencv-dev). A prefix that holds only the
+# modules the engine uses (the GPU run's unpacked Debian packages, scripts/gpu/) has no usable package file
+# (OpenCVModules.cmake checks every module's library), so the three libraries are found one by one there.
+find_package(OpenCV 4 QUIET COMPONENTS core imgproc calib3d)
+if(NOT OpenCV_FOUND)
+  find_path(SCR_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4)
+  foreach(m core imgproc calib3d)
+    find_library(SCR_OPENCV_${m}_LIBRARY opencv_${m})
+    if(NOT SCR_OPENCV_INCLUDE_DIR OR NOT SCR_OPENCV_${m}_LIBRARY)
+      message(FATAL_ERROR "OpenCV 4 (core, imgproc, calib3d) not found: install libopencv-dev "
+                          "(scripts/install-deps.sh) or put a prefix that holds it on CMAKE_PREFIX_PATH")
+    endif()
+    add_library(opencv_${m} SHARED IMPORTED)
+    set_target_properties(opencv_${m} PROPERTIES IMPORTED_LOCATION "${SCR_OPENCV_${m}_LIBRARY}"
+                                                 INTERFACE_INCLUDE_DIRECTORIES "${SCR_OPENCV_INCLUDE_DIR}")
+  endforeach()
+  set(OpenCV_INCLUDE_DIRS "${SCR_OPENCV_INCLUDE_DIR}")
+  message(STATUS "OpenCV: ${SCR_OPENCV_core_LIBRARY} (found by file: no usable OpenCV package file)")
+endif()
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
 
@@ -24,6 +42,13 @@ if(SCR_WITH_TORCH)
   # Debian's libtorch-dev (CPU) or a CUDA LibTorch found through CMAKE_PREFIX_PATH
   # (e.g. `python -c 'import torch; print(torch.utils.cmake_prefix_path)'`).
   find_package(Torch REQUIRED)
+  message(STATUS "LibTorch ${Torch_VERSION} at ${TORCH_INSTALL_PREFIX}, C++ flags '${TORCH_CXX_FLAGS}'")
+  # PyTorch's headers demand C++20 from 2.13 on (#error in ATen/ATen.h); 1.13 (Debian) and 2.11 build as C++17.
+  if(Torch_VERSION VERSION_GREATER_EQUAL 2.13 AND CMAKE_CXX_STANDARD LESS 20)
+    set(CMAKE_CXX_STANDARD 20)
+    set(CMAKE_CXX_SCAN_FOR_MODULES OFF)  # no C++20 modules here; CMake would look for a scanner
+    message(STATUS "LibTorch ${Torch_VERSION} needs C++20: building as C++20")
+  endif()
   # The libstdc++ ABI flag of this LibTorch must hold for the whole program (std::string crosses modules).
   if(TORCH_CXX_FLAGS)
     string(APPEND CMAKE_CXX_FLAGS " ${TORCH_CXX_FLAGS}")

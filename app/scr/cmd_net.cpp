@@ -316,17 +316,17 @@ int cmd_bench_net(int argc, char** argv) {
   int threads = torch_threads(args.get_int("threads"));
   int runs = args.get_int("runs");
   Json rows = Json::array();
-  std::printf("device %s, %d threads, %d runs each\n\n", device.c_str(), threads, runs);
+  std::printf("device %s, %d threads, %d runs each; %s\n\n", device.c_str(), threads, runs, torch_build_info().c_str());
   std::printf("CoordNet width 1: %lld parameters (%.0f MB float32); patch network: %lld parameters\n",
               static_cast<long long>(coord_net_parameters(1.0)), coord_net_parameters(1.0) * 4.0 / (1024 * 1024),
               static_cast<long long>(patch_net_parameters()));
   // The variants timed side by side: fp32 as the network ran before precision and memory format were
   // options, then what the CPU's bf16 and channels-last give (bf16 rows only where the CPU reports it, or
   // on cuda). The cpu preset's own variant (its levels) is timed last.
-  // Channels-last is a CPU setting (Model::set_channels_last).
   std::vector<NetVariant> variants;
   if (device == "cuda") {
-    variants = {NetVariant{"fp32", false, 7}, NetVariant{"bf16", false, 7}};
+    variants = {NetVariant{"fp32", false, 7}, NetVariant{"fp32", true, 7}, NetVariant{"bf16", false, 7},
+                NetVariant{"bf16", true, 7}};
   } else {
     variants = {NetVariant{"fp32", false, 7}, NetVariant{"fp32", true, 7}};
     if (cpu_features().bf16())
@@ -359,12 +359,12 @@ int cmd_bench_net(int argc, char** argv) {
     std::vector<NetVariant> step_variants = variants;
     if (o.levels != 7)
       for (const NetVariant& v : variants) step_variants.push_back(NetVariant{v.precision, v.channels_last, o.levels});
-    if (name[0] == 'p') step_variants = {variants.front(), variants.back()};  // 50 s a step on two cores
+    if (name[0] == 'p' && device != "cuda") step_variants = {variants.front(), variants.back()};  // 50 s a step on two cores
     for (const NetVariant& v : step_variants) {
       // One network on this command's threads: the preset's replicas are not modelled here (the trainer's
       // log gives the steps/s of a real run).
       TimingStats t = time_train_step(o.width, o.batch_norm, o.input_width, o.input_height, o.batch_size, device,
-                                      std::max(1, runs / (name[0] == 'p' ? 5 : 1)), v);
+                                      std::max(1, runs / (name[0] == 'p' && device != "cuda" ? 5 : 1)), v);
       char label[128];
       std::snprintf(label, sizeof label, "%s: width %.2g%s, %dx%d, batch %d, %s", name, o.width,
                     o.batch_norm ? " BN" : "", o.input_width, o.input_height, o.batch_size, v.label().c_str());

@@ -7,6 +7,7 @@
 #include "net/coord_net.h"
 #include "net/model.h"
 #include "net/model_impl.h"
+#include "net/torch_compat.h"
 
 namespace scr {
 namespace {
@@ -112,6 +113,12 @@ int torch_threads(int set_threads) {
   torch::set_num_threads(set_threads > 0 ? set_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   net::configure_cpu_runtime();  // denormal flushing on the new pool's threads too
   return torch::get_num_threads();
+}
+
+std::string torch_build_info() {
+  std::string s = "LibTorch " + net::compat::torch_version();
+  if (!cuda_available()) return s + ", no CUDA";
+  return s + ", CUDA usable, cuDNN TF32 for float32 convolutions " + (net::compat::cudnn_tf32_allowed() ? "on" : "off");
 }
 
 }  // namespace scr

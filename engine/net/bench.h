@@ -36,5 +36,8 @@ int64_t patch_net_parameters();
 // Sets LibTorch's intra-op threads to set_threads (0: all hardware threads), configures the CPU runtime for
 // the new pool (net::configure_cpu_runtime) and returns the count in effect. The trainer uses it too.
 int torch_threads(int set_threads = 0);
+// One line on the LibTorch in use: "LibTorch 2.11.0, CUDA usable, cuDNN TF32 for float32 convolutions on"
+// (TF32: PyTorch's default on Ampere and later, so "fp32" rows on such a GPU are TF32 convolutions).
+std::string torch_build_info();
 
 }  // namespace scr

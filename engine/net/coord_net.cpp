@@ -2,7 +2,8 @@
 
 #include <ATen/autocast_mode.h>
 #include <c10/core/impl/LocalDispatchKeySet.h>
-#include <torch/version.h>
+
+#include "net/torch_compat.h"
 
 #include <algorithm>
 #include <cmath>
@@ -103,37 +104,13 @@ torch::Tensor CoordNetImpl::forward(const torch::Tensor& x) {
   return coord_pred_->forward(y.to(torch::kFloat32));
 }
 
-namespace {
-
-// LibTorch 2.4 replaced the per-device autocast setters by ones that take the device type.
-#if TORCH_VERSION_MAJOR > 2 || (TORCH_VERSION_MAJOR == 2 && TORCH_VERSION_MINOR >= 4)
-bool autocast_enabled(bool cuda) { return at::autocast::is_autocast_enabled(cuda ? at::kCUDA : at::kCPU); }
-void set_autocast_enabled(bool cuda, bool on) { at::autocast::set_autocast_enabled(cuda ? at::kCUDA : at::kCPU, on); }
-at::ScalarType autocast_dtype(bool cuda) { return at::autocast::get_autocast_dtype(cuda ? at::kCUDA : at::kCPU); }
-void set_autocast_dtype(bool cuda, at::ScalarType t) {
-  at::autocast::set_autocast_dtype(cuda ? at::kCUDA : at::kCPU, t);
-}
-#else
-bool autocast_enabled(bool cuda) { return cuda ? at::autocast::is_enabled() : at::autocast::is_cpu_enabled(); }
-void set_autocast_enabled(bool cuda, bool on) {
-  cuda ? at::autocast::set_enabled(on) : at::autocast::set_cpu_enabled(on);
-}
-at::ScalarType autocast_dtype(bool cuda) {
-  return cuda ? at::autocast::get_autocast_gpu_dtype() : at::autocast::get_autocast_cpu_dtype();
-}
-void set_autocast_dtype(bool cuda, at::ScalarType t) {
-  cuda ? at::autocast::set_autocast_gpu_dtype(t) : at::autocast::set_autocast_cpu_dtype(t);
-}
-#endif
-
-}  // namespace
 
 AutocastScope::AutocastScope(const torch::Device& device, bool enabled) : enabled_(enabled), cuda_(device.is_cuda()) {
   if (!enabled_) return;
-  was_enabled_ = autocast_enabled(cuda_);
-  was_dtype_ = autocast_dtype(cuda_);
-  set_autocast_dtype(cuda_, at::kBFloat16);
-  set_autocast_enabled(cuda_, true);
+  was_enabled_ = compat::autocast_enabled(cuda_);
+  was_dtype_ = compat::autocast_dtype(cuda_);
+  compat::set_autocast_dtype(cuda_, at::kBFloat16);
+  compat::set_autocast_enabled(cuda_, true);
   at::autocast::increment_nesting();
 }
 
@@ -142,8 +119,8 @@ AutocastScope::~AutocastScope() {
   // The cast weights are cached while autocast is on; the outermost scope frees them (the next step's
   // weights differ).
   if (at::autocast::decrement_nesting() == 0) at::autocast::clear_cache();
-  set_autocast_enabled(cuda_, was_enabled_);
-  set_autocast_dtype(cuda_, was_dtype_);
+  compat::set_autocast_enabled(cuda_, was_enabled_);
+  compat::set_autocast_dtype(cuda_, was_dtype_);
 }
 
 void set_channels_last(torch::nn::Module& module, bool channels_last) {

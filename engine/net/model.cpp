@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/options.h"
 #include "net/model_impl.h"
+#include "net/torch_compat.h"
 
 namespace scr {
 
@@ -107,44 +108,57 @@ void configure_cpu_runtime() {
   });
 }
 
-torch::Tensor colors_to_tensor(const std::vector<cv::Mat>& colors) {
+torch::Tensor host_tensor(at::IntArrayRef sizes, bool pinned) {
+  return torch::empty(sizes, torch::TensorOptions().dtype(torch::kFloat32).pinned_memory(pinned));
+}
+
+torch::Tensor colors_to_tensor(const std::vector<cv::Mat>& colors, bool pinned) {
+  // Plain loops, not tensor operations: the loader's threads call it, and LibTorch's element-wise kernels
+  // would start an OpenMP team per calling thread.
   const int h = colors[0].rows, w = colors[0].cols;
-  torch::Tensor t = torch::empty({static_cast<int64_t>(colors.size()), h, w, 3}, torch::kUInt8);
-  for (size_t i = 0; i < colors.size(); ++i) {
+  const int64_t plane = static_cast<int64_t>(h) * w;
+  torch::Tensor t = host_tensor({static_cast<int64_t>(colors.size()), 3, h, w}, pinned);
+  float* out = t.data_ptr<float>();
+  for (size_t i = 0; i < colors.size(); ++i, out += 3 * plane) {
     CV_Assert(colors[i].type() == CV_8UC3 && colors[i].rows == h && colors[i].cols == w);
-    cv::Mat c = colors[i].isContinuous() ? colors[i] : colors[i].clone();
-    std::memcpy(t[static_cast<int64_t>(i)].data_ptr(), c.data, static_cast<size_t>(h) * w * 3);
+    for (int v = 0; v < h; ++v) {
+      const uint8_t* row = colors[i].ptr<uint8_t>(v);
+      for (int u = 0; u < w; ++u)
+        for (int c = 0; c < 3; ++c)
+          out[c * plane + static_cast<int64_t>(v) * w + u] = (static_cast<float>(row[3 * u + c]) / 255.0f - 0.5f) / 0.25f;
+    }
   }
-  return (t.permute({0, 3, 1, 2}).to(torch::kFloat32) / 255.0f - 0.5f) / 0.25f;
+  return t;
 }
 
 torch::Tensor to_model_input(const Model::Impl& impl, const torch::Tensor& x) {
-  torch::Tensor y = x.to(impl.device);
+  torch::Tensor y = x.to(impl.device, /*non_blocking=*/true);  // asynchronous from pinned memory on cuda
   return impl.channels_last ? y.contiguous(torch::MemoryFormat::ChannelsLast) : y.contiguous();
 }
 
 void coords_to_tensor(const std::vector<cv::Mat>& coords, const Eigen::Vector3d& centre, torch::Tensor& target,
-                      torch::Tensor& mask) {
+                      torch::Tensor& mask, bool pinned) {
   const int h = coords[0].rows, w = coords[0].cols;
-  target = torch::empty({static_cast<int64_t>(coords.size()), h, w, 3}, torch::kFloat32);
-  mask = torch::empty({static_cast<int64_t>(coords.size()), h, w, 1}, torch::kFloat32);
+  const int64_t plane = static_cast<int64_t>(h) * w;
+  target = host_tensor({static_cast<int64_t>(coords.size()), 3, h, w}, pinned);
+  mask = host_tensor({static_cast<int64_t>(coords.size()), 1, h, w}, pinned);
   const float cx = static_cast<float>(centre.x()), cy = static_cast<float>(centre.y()), cz = static_cast<float>(centre.z());
-  for (size_t i = 0; i < coords.size(); ++i) {
-    float* t = target[static_cast<int64_t>(i)].data_ptr<float>();
-    float* m = mask[static_cast<int64_t>(i)].data_ptr<float>();
+  float* t = target.data_ptr<float>();
+  float* m = mask.data_ptr<float>();
+  for (size_t i = 0; i < coords.size(); ++i, t += 3 * plane, m += plane) {
+    CV_Assert(coords[i].type() == CV_32FC3 && coords[i].rows == h && coords[i].cols == w);
     for (int v = 0; v < h; ++v) {
       const cv::Vec3f* row = coords[i].ptr<cv::Vec3f>(v);
-      for (int u = 0; u < w; ++u, t += 3, ++m) {
-        bool valid = !std::isnan(row[u][0]);
-        *m = valid ? 1.0f : 0.0f;
-        t[0] = valid ? row[u][0] - cx : 0.0f;
-        t[1] = valid ? row[u][1] - cy : 0.0f;
-        t[2] = valid ? row[u][2] - cz : 0.0f;
+      for (int u = 0; u < w; ++u) {
+        const int64_t k = static_cast<int64_t>(v) * w + u;
+        const bool valid = !std::isnan(row[u][0]);
+        m[k] = valid ? 1.0f : 0.0f;
+        t[k] = valid ? row[u][0] - cx : 0.0f;
+        t[plane + k] = valid ? row[u][1] - cy : 0.0f;
+        t[2 * plane + k] = valid ? row[u][2] - cz : 0.0f;
       }
     }
   }
-  target = target.permute({0, 3, 1, 2}).contiguous();
-  mask = mask.permute({0, 3, 1, 2}).contiguous();
 }
 
 cv::Mat tensor_to_coords(const torch::Tensor& pred, int index, const Eigen::Vector3d& centre) {
@@ -170,7 +184,7 @@ void Model::set_precision(const std::string& name) { impl_->precision = resolve_
 
 void Model::set_channels_last(bool on) {
   std::lock_guard<std::mutex> lock(impl_->mutex);
-  impl_->channels_last = on && !impl_->device.is_cuda();
+  impl_->channels_last = on;
   net::set_channels_last(*impl_->net, impl_->channels_last);
 }
 
@@ -184,6 +198,7 @@ Model Model::create(const ModelConfig& config, const std::string& device, uint64
   torch::manual_seed(seed);
   impl->net = net::CoordNet(config.width, config.batch_norm, config.levels);
   impl->net->to(impl->device);
+  if (impl->device.is_cuda()) net::compat::enable_cudnn_autotuner();  // fixed input sizes: pays after one step
   return Model(impl);
 }
 

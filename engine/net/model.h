@@ -61,8 +61,9 @@ class Model {
   // Sets the precision of predict() and of training (resolve_precision on the model's device; throws as it does).
   void set_precision(const std::string& name);
   const std::string& precision() const;  // "fp32" | "bf16"
-  // Weights and inputs in channels-last memory format (CPU only: on cuda it stays off); off by default.
-  // Values are unchanged; speed: `scr bench net` (faster for bf16 at 640x480, not at 64x48 training).
+  // Weights and inputs in channels-last memory format, off by default. Values are unchanged; speed: `scr
+  // bench net` (on the CPU faster for bf16 at 640x480, not at 64x48 training; on cuda cuDNN's bf16
+  // convolutions prefer it).
   void set_channels_last(bool on);
 
   bool empty() const { return !impl_; }

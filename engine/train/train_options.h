@@ -49,9 +49,9 @@ struct TrainOptions {
   // fp32 elsewhere and on cuda; resolve_precision in net/model.h). The resolved one is printed and saved
   // in model.json ("precision").
   std::string precision = "auto";
-  bool channels_last = false;  // CPU: weights and inputs in channels-last memory format (same values;
-                               // ignored on cuda). Off: at the cpu preset's 64x48 it measured slower in
-                               // fp32 and no faster in bf16 (docs/training.md item 33)
+  bool channels_last = false;  // weights and inputs in channels-last memory format (same values). Off: at
+                               // the cpu preset's 64x48 it measured slower on the CPU in fp32 and no
+                               // faster in bf16 (docs/training.md item 33); cuDNN's bf16 kernels prefer it
   // Data.
   bool augment = true;              // false: the paper's "noaug" ablation
   AugmentOptions augmentation;      // ranges and mix (paper defaults)

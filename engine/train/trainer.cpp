@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <condition_variable>
 #include <exception>
 #include <fstream>
@@ -16,6 +17,7 @@
 #include "core/rng.h"
 #include "net/bench.h"
 #include "net/model_impl.h"
+#include "net/torch_compat.h"
 #include "reloc/relocalizer.h"
 #include "train/training_session.h"
 
@@ -24,19 +26,26 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// One step's samples as host tensors, made by the loader's threads (so that the training thread only moves
+// them to the device): pinned (page-locked) memory when training on cuda, so that the copies run
+// asynchronously.
 struct Batch {
-  std::vector<cv::Mat> colors, coords;
-  std::vector<Eigen::Vector3d> cam_centres;  // each sample's camera centre in the world (sample_ray_camera)
-  std::vector<double> focals_px;             // each sample's focal length, pixels of its image
+  torch::Tensor colors;       // B x 3 x H x W float, normalised (net::colors_to_tensor)
+  torch::Tensor target;       // B x 3 x H x W, metres relative to the scene centre (0 where invalid)
+  torch::Tensor mask;         // B x 1 x H x W, 1 valid
+  torch::Tensor cam_centres;  // B x 3: each sample's camera centre relative to the scene centre (sample_ray_camera)
+  torch::Tensor focals_px;    // B: each sample's focal length, pixels of its image
 };
 
 // Prepares batches in worker threads: batch `s` holds the frames of positions [s B, (s + 1) B) of the
 // epoch-wise shuffled frame order, each augmented with a seed derived from (seed, s, j). Deterministic for a
-// seed whatever the number of workers; batches are handed over in step order.
+// seed whatever the number of workers; batches are handed over in step order. `centre`: the model's scene
+// centre (the targets are relative to it); `pinned`: host tensors in pinned memory (training on cuda).
 class BatchLoader {
  public:
-  BatchLoader(const std::vector<Frame>& frames, const TrainOptions& o, int64_t first_step)
-      : frames_(frames), o_(o), next_(first_step), consume_(first_step) {
+  BatchLoader(const std::vector<Frame>& frames, const TrainOptions& o, int64_t first_step,
+              const Eigen::Vector3d& centre, bool pinned)
+      : frames_(frames), o_(o), centre_(centre), pinned_(pinned), next_(first_step), consume_(first_step) {
     for (int i = 0; i < o.workers; ++i) threads_.emplace_back([this] { work(); });
   }
   ~BatchLoader() {
@@ -84,6 +93,8 @@ class BatchLoader {
       }
       Batch b;
       try {
+        std::vector<cv::Mat> colors, coords;
+        std::vector<float> centres, focals;
         for (int j = 0; j < o_.batch_size; ++j) {
           const Frame& f = frames_[frame_at(step * o_.batch_size + j)];
           AugmentResult a;  // without augmentation: the frame itself (params: kOriginal)
@@ -93,11 +104,19 @@ class BatchLoader {
           else
             a.frame = f;
           const SampleRayCamera rc = sample_ray_camera(a.frame, a.params);
-          b.colors.push_back(a.frame.color);
-          b.coords.push_back(a.frame.coords);
-          b.cam_centres.push_back(rc.centre_world);
-          b.focals_px.push_back(rc.focal_px);
+          colors.push_back(a.frame.color);
+          coords.push_back(a.frame.coords);
+          const Eigen::Vector3d c = rc.centre_world - centre_;  // in the network's frame (the target's)
+          centres.insert(centres.end(), {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
+          focals.push_back(static_cast<float>(rc.focal_px));
         }
+        const int64_t n = o_.batch_size;
+        b.colors = net::colors_to_tensor(colors, pinned_);
+        net::coords_to_tensor(coords, centre_, b.target, b.mask, pinned_);
+        b.cam_centres = net::host_tensor({n, 3}, pinned_);
+        std::memcpy(b.cam_centres.data_ptr<float>(), centres.data(), centres.size() * sizeof(float));
+        b.focals_px = net::host_tensor({n}, pinned_);
+        std::memcpy(b.focals_px.data_ptr<float>(), focals.data(), focals.size() * sizeof(float));
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(m_);
         error_ = std::string("data loader: ") + e.what();
@@ -111,6 +130,8 @@ class BatchLoader {
   }
   const std::vector<Frame>& frames_;
   const TrainOptions o_;
+  const Eigen::Vector3d centre_;
+  const bool pinned_;
   std::mutex m_;
   std::condition_variable cv_;
   std::map<int64_t, Batch> ready_;
@@ -293,7 +314,8 @@ void TrainingSession::run(Job& job) {
     model = Model::load(out, o.device);
     make_adam(model);
     try {
-      torch::load(*adam, checkpoint.string());
+      // Onto the model's device whatever device wrote it (a checkpoint written on cuda resumes on the CPU).
+      torch::load(*adam, checkpoint.string(), model.impl()->device);
     } catch (const c10::Error& e) {
       fail(checkpoint.string(), std::string("cannot read optimiser state (corrupt?): ") +
                                     std::string(e.what_without_backtrace()).substr(0, 200));
@@ -334,7 +356,8 @@ void TrainingSession::run(Job& job) {
   model.set_precision(o.precision);  // throws for bf16 on a CPU without it (the options' check cannot know)
   Model::Impl& impl = *model.impl();
   message("precision " + describe_precision(o.precision, model.precision()));
-  message("device " + model.device() + ", " + std::to_string(model.parameter_count()) + " parameters (" +
+  message("device " + model.device() + " (LibTorch " + net::compat::torch_version() + "), " +
+          std::to_string(model.parameter_count()) + " parameters (" +
           std::to_string(model.parameter_count() * 4 / (1024 * 1024)) + " MB), " + std::to_string(frames.size()) +
           " frames, " + std::to_string(total) + " steps");
 
@@ -488,7 +511,7 @@ void TrainingSession::run(Job& job) {
     return total;
   };
 
-  BatchLoader loader(frames, o, step);
+  BatchLoader loader(frames, o, step, impl.config.centre, /*pinned=*/impl.device.is_cuda());
   const int64_t first_step = step;
   auto t0 = Clock::now();
   double loss_sum = 0, angle_sum = 0;
@@ -513,21 +536,12 @@ void TrainingSession::run(Job& job) {
     lap(split.wait);
     double lr = o.learning_rate_at(step, total, static_cast<int64_t>(frames.size()));
     for (auto& group : adam->param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-    torch::Tensor x = net::to_model_input(impl, net::colors_to_tensor(b.colors));
-    torch::Tensor target, mask;
-    net::coords_to_tensor(b.coords, impl.config.centre, target, mask);
-    target = target.to(impl.device);
-    mask = mask.to(impl.device);
-    // Camera centres in the network's frame (the target's: world minus the scene centre).
-    const int64_t nb = static_cast<int64_t>(b.cam_centres.size());
-    std::vector<float> centre_values, focal_values;
-    for (int64_t i = 0; i < nb; ++i) {
-      const Eigen::Vector3d c = b.cam_centres[i] - impl.config.centre;
-      centre_values.insert(centre_values.end(), {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
-      focal_values.push_back(static_cast<float>(b.focals_px[i]));
-    }
-    const torch::Tensor cam_centres = torch::from_blob(centre_values.data(), {nb, 3}).to(impl.device, /*non_blocking=*/false, /*copy=*/true);
-    const torch::Tensor focals_px = torch::from_blob(focal_values.data(), {nb}).to(impl.device, false, true);
+    // To the device (on cuda asynchronous copies from the loader's pinned tensors; on the CPU no copy).
+    const torch::Tensor x = net::to_model_input(impl, b.colors);
+    const torch::Tensor target = b.target.to(impl.device, /*non_blocking=*/true);
+    const torch::Tensor mask = b.mask.to(impl.device, true);
+    const torch::Tensor cam_centres = b.cam_centres.to(impl.device, true);
+    const torch::Tensor focals_px = b.focals_px.to(impl.device, true);
     lap(split.prepare);
     LossParts loss_parts;
     {
