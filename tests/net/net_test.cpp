@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "common/test_support.h"
+#include "core/cpu_features.h"
 #include "core/error.h"
 #include "net/coord_net.h"
 #include "net/model.h"
@@ -193,7 +194,10 @@ TEST(net, precision_auto_follows_the_cpu_and_bf16_without_support_is_an_error) {
 // 8 significant bits (relative rounding 2^-9 per value) through 20 layers; measured here (width 0.25, 64x48)
 // at 0.1-0.2 % of the output's standard deviation at the median pixel and 0.4-1.2 % at the worst, so the
 // bounds are 1 % (median) and 5 % (worst pixel) of it. The output layer runs in float32, so the result is float32 in both.
+// Only where the CPU has bf16 (elsewhere the program never runs it: auto is fp32 and an explicit bf16 is
+// refused; oneDNN's emulation there rounds differently: measured on an AVX2-only EPYC at 6.2 % worst).
 TEST(net, bf16_forward_agrees_with_fp32_on_the_same_weights) {
+  if (!cpu_features().bf16()) GTEST_SKIP() << "this CPU reports no bf16 support (" << cpu_features().describe() << ")";
   torch::manual_seed(4);
   for (bool batch_norm : {false, true}) {
     net::CoordNet model(0.25, batch_norm);
@@ -223,7 +227,9 @@ TEST(net, bf16_forward_agrees_with_fp32_on_the_same_weights) {
 // deepest layers are 1x1: oneDNN 2.6 gets a stride-2 bf16 convolution on a one-pixel-wide input wrong, and
 // CoordNet runs that one in float32). Without BatchNorm (which makes a bias's exact gradient 0, so rounding
 // is all that is left of it). Bound: 5 % of each layer's fp32 gradient norm (measured: the worst about 1.2 %).
+// Skipped where the CPU has no bf16, as above (emulated there: 5.2 % worst, measured).
 TEST(net, bf16_gradients_agree_with_fp32_at_small_inputs) {
+  if (!cpu_features().bf16()) GTEST_SKIP() << "this CPU reports no bf16 support (" << cpu_features().describe() << ")";
   for (int levels : {7, 5}) {
     torch::manual_seed(6);
     net::CoordNet model(0.25, false, levels);
