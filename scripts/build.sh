@@ -4,6 +4,8 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SCR_BUILD_DIR:-$root/build}"
+# ccache: paths relative to the checkout, so that every clone of the repository shares the cache.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
 gui_flag=""
 for a in "$@"; do [ "$a" = "-DSCR_BUILD_GUI=OFF" ] && gui_flag="--no-gui"; done
 "$root/scripts/install-deps.sh" $gui_flag

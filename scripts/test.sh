@@ -1,10 +1,17 @@
 #!/usr/bin/env bash
-# Sets up, builds everything (engine, scr, scr-studio, tests) and runs all tests with ctest.
+# Sets up, builds everything (engine, scr, scr-studio, tests) and runs all tests with ctest, then checks the
+# GPU run's script on this CPU machine (scripts/gpu/check-on-cpu.sh: it builds and tests again in
+# build-gpu-check/ against the Debian packages the GPU machine gets; SCR_SKIP_GPU_CHECK=1 leaves it out).
 # Real 7-Scenes test frames are used when SCR_TEST_DATA points at them (CI: ../shared/data); otherwise
 # those tests skip with a message. GUI tests run scr-studio under Xvfb.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SCR_BUILD_DIR:-$root/build}"
 "$root/scripts/build.sh" "$@"
-cd "$build"
-ctest --output-on-failure -j"${SCR_JOBS:-2}"
+(cd "$build" && ctest --output-on-failure -j"${SCR_JOBS:-2}")
+if [ "${SCR_SKIP_GPU_CHECK:-0}" = 1 ]; then
+  echo "test.sh: SCR_SKIP_GPU_CHECK=1: the GPU run's CPU check (scripts/gpu/check-on-cpu.sh) left out" >&2
+else
+  echo "== the GPU run's script on this CPU (scripts/gpu/check-on-cpu.sh)"
+  "$root/scripts/gpu/check-on-cpu.sh"
+fi
