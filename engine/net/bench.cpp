@@ -14,7 +14,9 @@ namespace {
 
 torch::Device to_device(const std::string& name) {
   net::configure_cpu_runtime();  // as in training and inference (model_impl.h)
-  return resolve_device(name) == "cuda" ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
+  if (resolve_device(name) != "cuda") return torch::Device(torch::kCPU);
+  net::compat::enable_cudnn_autotuner();  // as Model::create does for cuda models
+  return torch::Device(torch::kCUDA);
 }
 
 template <typename F>

@@ -200,7 +200,10 @@ double TrainOptions::learning_rate_at(int64_t step, int64_t total, int64_t frame
     double epoch = static_cast<double>(step) * batch_size / std::max<int64_t>(1, frames);
     lr *= std::pow(lr_decay, std::floor(epoch / lr_decay_epochs));
   } else {
-    double t = total > warmup_steps ? static_cast<double>(step - warmup_steps) / (total - warmup_steps) : 1.0;
+    // During the warm-up the cosine has not started (t = 0), also in a run shorter than the warm-up.
+    double t = step < warmup_steps ? 0.0
+               : total > warmup_steps ? static_cast<double>(step - warmup_steps) / (total - warmup_steps)
+                                      : 1.0;
     t = std::clamp(t, 0.0, 1.0);
     double floor_lr = learning_rate * lr_min_factor;
     lr = floor_lr + (learning_rate - floor_lr) * 0.5 * (1.0 + std::cos(M_PI * t));

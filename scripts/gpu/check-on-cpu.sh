@@ -14,7 +14,14 @@ case "${1:-}" in
   "") ;;
   *) echo "check-on-cpu.sh: unknown argument '$1'" >&2; exit 2 ;;
 esac
-"$root/scripts/gpu/prepare.sh"
+if ! "$root/scripts/gpu/prepare.sh"; then
+  # Without Debian's archive the packages cannot be fetched: say so loudly, as a test without its data does.
+  if ! compgen -G "$root/.gpu-run/debs/*.deb" >/dev/null; then
+    echo "check-on-cpu.sh: SKIPPED: the GPU run's packages could not be downloaded (no access to Debian's archive?)" >&2
+    exit 0
+  fi
+  exit 1
+fi
 torch_dir=/usr/lib/x86_64-linux-gnu/cmake/Torch
 [ -f "$torch_dir/TorchConfig.cmake" ] || { echo "check-on-cpu.sh: Debian's LibTorch not found at $torch_dir (scripts/install-deps.sh)" >&2; exit 1; }
 mkdir -p "$build"

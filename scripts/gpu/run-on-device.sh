@@ -15,7 +15,8 @@
 #   bench      scr bench net (DIR/bench-net.json): 640x480 forward and the presets' steps, fp32 and bf16
 #   synth      the default room (scr synth --preset room --seed 1)
 #   train      scripts/gpu/room-recipe.json, time-boxed: 100 steps measure the rate, then the run resumes
-#              with the step count that fills what is left of the budget (DIR/train-metrics.jsonl)
+#              with the step count that fills what is left of the budget, validating 4 times
+#              (DIR/train-metrics.jsonl)
 #   eval       scr eval on the room's test split (DIR/eval.txt, eval-summary.json, eval-frames.csv)
 # Everything the steps print goes to DIR/run.log too. --smoke (the CPU check, scripts/gpu/check-on-cpu.sh):
 # a small room, a narrow network and a few steps, bench skipped. --device cpu with --torch-prefix pointing at
@@ -90,7 +91,7 @@ step() {
   secs=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
   local status=ok
   [ "$rc" = 0 ] || status=failed
-  [ "$rc" = 124 ] && status=timed_out
+  { [ "$rc" = 124 ] || [ "$rc" = 137 ]; } && status=timed_out  # 137: killed 15 s after the signal
   say "$name: $status (exit $rc, ${secs} s)"
   printf '{"step":"%s","status":"%s","exit":%d,"seconds":%.1f,"limit_s":%d}\n' "$name" "$status" "$rc" "$secs" "$limit" >> "$steps_file"
   return "$rc"
@@ -139,9 +140,10 @@ unpack_step() {
 }
 export -f unpack_step
 step unpack 60 unpack_step
-# The prefix's libraries for the project's programs (and the build, whose test discovery runs the test
-# programs). Not its /lib (zlib1g's libz.so.1, only there for linking: every machine has one, and the
-# compiler and CMake keep the system's); python is never run with them.
+# The prefix's libraries for the project's programs, and for the build: its test discovery runs the test
+# programs, and the linker finds the OpenCV libraries' own dependencies through it. Not the prefix's /lib
+# (zlib1g's libz.so.1, there only for linking: every machine has one, so the compiler and CMake keep the
+# system's). Python is never run with them.
 libdirs="$prefix/usr/lib/x86_64-linux-gnu:$prefix/usr/lib/x86_64-linux-gnu/blas:$prefix/usr/lib/x86_64-linux-gnu/lapack"
 run_scr() { LD_LIBRARY_PATH="$libdirs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" "$@"; }
 export libdirs torch_prefix
@@ -167,8 +169,12 @@ test_step() {
   cd "$build" || return 1
   local rc=0
   # The CUDA tests first: on a CPU machine they skip with a message.
-  run_scr ctest -R '^cuda\.' --output-on-failure --timeout 120 || rc=1
-  run_scr ctest -j"$jobs" --output-on-failure --timeout 120 --output-junit "$out/ctest.xml" || rc=1
+  # The CUDA tests first (their output in the log), then the rest with the JUnit file. On cuda a missing
+  # device fails them instead of skipping (SCR_REQUIRE_CUDA).
+  local require=0
+  [ "$device" = cuda ] && require=1
+  SCR_REQUIRE_CUDA=$require run_scr ctest -R '^cuda\.' --output-on-failure --timeout 120 || rc=1
+  run_scr ctest -E '^cuda\.' -j"$jobs" --output-on-failure --timeout 120 --output-junit "$out/ctest.xml" || rc=1
   return $rc
 }
 export -f test_step
@@ -196,16 +202,34 @@ train_step() {
   rm -rf "$model"
   local probe=100 reserve=50 steps rate
   [ "$smoke" = 1 ] && probe=10
-  # 1. The rate: the recipe's first steps (they stay: the run resumes from them).
+  # 1. The rate: the recipe's first steps (they stay: the run resumes from them), from the last two log
+  #    lines (the first steps carry cuDNN's autotuning and CUDA's lazy loading), and what the probe spent
+  #    besides its steps (loading the frames, the final validation, the checkpoint).
+  local t0 t1
+  t0=$(date +%s.%N)
   run_scr "$scr" train --scene "$scene" --out "$model" "${recipe[@]}" --steps "$probe" --validate-every 0 || return 1
-  rate="$(tail -n 20 "$model/metrics.jsonl" | grep -o '"steps_per_s":[0-9.e+-]*' | tail -1 | cut -d: -f2)"
-  # 2. Steps that fill what is left (less the loading, the last validation and the evaluation after it).
-  steps="$(awk -v r="${rate:-0}" -v t="$(( $(left) - reserve ))" 'BEGIN { printf "%d", r * t * 0.9 }')"
-  [ "$smoke" = 1 ] && steps=30
-  [ -n "$steps" ] && [ "$steps" -gt "$probe" ] || { echo "train: no time left after the probe (rate $rate steps/s)"; return 1; }
-  echo "train: $rate steps/s measured over $probe steps: $steps steps in all"
+  t1=$(date +%s.%N)
+  read -r rate overhead < <(python3 - "$model/metrics.jsonl" "$t0" "$t1" <<'PY'
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1]) if '"steps_per_s"' in l]
+b = rows[-1]
+if len(rows) >= 2:
+    a = rows[-2]
+    rate = (b["step"] - a["step"]) / max(1e-9, b["elapsed_s"] - a["elapsed_s"])
+else:  # a probe shorter than two log lines (--smoke): the run's mean
+    rate = b["steps_per_s"]
+wall = float(sys.argv[3]) - float(sys.argv[2])
+print(f"{rate:.3f} {max(0.0, wall - b['elapsed_s']):.1f}")
+PY
+)
+  # 2. Steps that fill what is left: less twice the probe's overhead (the run loads the frames again and
+  #    validates 4 times more than the probe did), 20 s for the evaluation's margin, at 90 % of the rate.
+  steps="$(awk -v r="${rate:-0}" -v t="$(left)" -v o="${overhead:-30}" 'BEGIN { n = r * (t - 2 * o - 20) * 0.9; printf "%d", (n > 0 ? n : 0) }')"
+  [ "$smoke" = 1 ] && [ "${steps:-0}" -gt 30 ] && steps=30  # the arithmetic still runs in the CPU check
+  [ -n "$steps" ] && [ "$steps" -gt "$probe" ] || { echo "train: no time left after the probe (rate $rate steps/s, overhead $overhead s)"; return 1; }
+  echo "train: $rate steps/s over the probe's last steps, $overhead s besides its steps: $steps steps in all"
   run_scr "$scr" train --scene "$scene" --out "$model" "${recipe[@]}" --steps "$steps" --resume \
-    --validate-every "$(( steps / 8 > 1 ? steps / 8 : 1 ))"
+    --validate-every "$(( steps / 4 > 1 ? steps / 4 : 1 ))"
 }
 export scene model
 export -f train_step
@@ -233,5 +257,5 @@ json.dump({"steps": steps, "env": env, "seconds": int(sys.argv[4])}, open(sys.ar
 PY
 rm -f "$steps_file"
 say "done in $(( $(date +%s) - start_s )) s; results in $out: $(ls "$out" | tr '\n' ' ')"
-grep -q '"status": *"\(failed\|timed_out\)"' "$out/steps.json" && exit 1
+grep -q '"status": *"\(failed\|timed_out\|skipped\)"' "$out/steps.json" && exit 1  # skipped: not measured
 exit 0

@@ -3,6 +3,8 @@
 // no CUDA device is usable (CPU machines and CI); scripts/gpu/run-on-device.sh runs them on a GPU machine.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <thread>
 
 #include "common/test_support.h"
@@ -12,8 +14,14 @@
 namespace scr {
 namespace {
 
-#define SKIP_WITHOUT_CUDA() \
-  if (!cuda_available()) GTEST_SKIP() << "no CUDA device is usable (this LibTorch build or machine has none)"
+// Skips without a usable CUDA device, unless SCR_REQUIRE_CUDA=1 (the GPU run sets it): there a missing device
+// is a failure, so that a build that cannot reach the GPU does not pass as "skipped".
+#define SKIP_WITHOUT_CUDA()                                                                          \
+  if (!cuda_available()) {                                                                           \
+    const char* require = std::getenv("SCR_REQUIRE_CUDA");                                           \
+    if (require && std::string(require) == "1") FAIL() << "SCR_REQUIRE_CUDA=1 but no CUDA device is usable"; \
+    GTEST_SKIP() << "no CUDA device is usable (this LibTorch build or machine has none)";            \
+  }
 
 std::vector<TrainEvent> run_to_end(TrainingSession& s) {
   std::vector<TrainEvent> events;
@@ -23,18 +31,22 @@ std::vector<TrainEvent> run_to_end(TrainingSession& s) {
   return events;
 }
 
-// Largest per-pixel coordinate difference between two predictions, and the range (max - min) of the first.
-std::pair<double, double> difference_and_range(const cv::Mat& a, const cv::Mat& b) {
-  double diff = 0, lo = 1e30, hi = -1e30;
+// Largest per-pixel coordinate difference between two predictions, and the standard deviation of the first's
+// values (all pixels and channels).
+std::pair<double, double> difference_and_spread(const cv::Mat& a, const cv::Mat& b) {
+  double diff = 0, sum = 0, sum2 = 0;
+  int64_t n = 0;
   for (int v = 0; v < a.rows; ++v)
     for (int u = 0; u < a.cols; ++u)
       for (int c = 0; c < 3; ++c) {
         const double x = a.at<cv::Vec3f>(v, u)[c], y = b.at<cv::Vec3f>(v, u)[c];
         diff = std::max(diff, std::abs(x - y));
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
+        sum += x;
+        sum2 += x * x;
+        ++n;
       }
-  return {diff, hi - lo};
+  const double mean = sum / n;
+  return {diff, std::sqrt(std::max(0.0, sum2 / n - mean * mean))};
 }
 
 cv::Mat test_image(int w, int h) {
@@ -68,10 +80,13 @@ TrainRequest tiny_request(const fs::path& scene, const fs::path& out, const std:
 
 }  // namespace
 
-// The same weights on both devices: float32 on the GPU runs cuDNN's convolutions in TF32 by default
-// (PyTorch's setting on Ampere and later: 10-bit mantissas, about 1e-3 relative per layer over some 25
-// layers), so the two agree to 2 % of the output's range, not to float32 rounding; bf16 autocast (8-bit
-// mantissas) to 10 %.
+// The same weights on both devices. Float32 on the GPU runs cuDNN's convolutions in TF32 by default
+// (PyTorch's setting on Ampere and later: 10-bit mantissas, three bits more than bf16's 7; some 1e-2 of the
+// values' size at the worst of 57,600 values after 25 layers, by a random-walk estimate), so the bound is 5 %
+// of the output's standard deviation at the worst value (not float32 rounding; a different input image moves
+// the output by some 30 % of its range); bf16 autocast 10 % of it
+// (the CPU's bf16 measured 1.2 % worst on AMX, tests/net; another GPU kernel may accumulate differently).
+// And bf16 must differ more than TF32 does: an autocast that silently stayed off would not.
 TEST(cuda, forward_agrees_with_the_cpu) {
   SKIP_WITHOUT_CUDA();
   test::TempDir dir;
@@ -84,13 +99,20 @@ TEST(cuda, forward_agrees_with_the_cpu) {
   Model cpu = Model::load(dir.path(), "cpu", "fp32");
   const cv::Mat img = test_image(160, 120);
   const cv::Mat ref = cpu.predict(img);
+  double diff_fp32 = 0;
   for (const char* precision : {"fp32", "bf16"}) {
     Model gpu = Model::load(dir.path(), "cuda", precision);
     ASSERT_EQ(gpu.device(), "cuda");
-    auto [diff, range] = difference_and_range(ref, gpu.predict(img));
-    std::printf("cuda %s vs cpu fp32: largest difference %.2e m, output range %.2e m\n", precision, diff, range);
-    EXPECT_GT(range, 0);
-    EXPECT_LT(diff, (precision[0] == 'f' ? 0.02 : 0.10) * range) << precision;
+    ASSERT_EQ(gpu.precision(), precision);
+    auto [diff, spread] = difference_and_spread(ref, gpu.predict(img));
+    std::printf("cuda %s vs cpu fp32: largest difference %.2e m, output std %.2e m (%.2f %%)\n", precision, diff,
+                spread, 100 * diff / spread);
+    EXPECT_GT(spread, 0);
+    EXPECT_LT(diff, (precision[0] == 'f' ? 0.05 : 0.10) * spread) << precision;
+    if (precision[0] == 'f')
+      diff_fp32 = diff;
+    else
+      EXPECT_GT(diff, diff_fp32) << "bf16 no further from float32 than TF32: did autocast run?";
   }
 }
 
@@ -141,11 +163,11 @@ TEST(cuda, checkpoints_move_between_gpu_and_cpu) {
       EXPECT_LT(losses.front(), 0.5 * (first_loss + last_loss)) << device;
     }
     last_loss = losses.back();
-    // The folder's weights on the other device predict the same (to TF32's 2 %, as above).
+    // The folder's weights on the other device predict the same (to TF32's 5 % of the spread, as above).
     const cv::Mat img = test_image(64, 48);
-    auto [diff, range] = difference_and_range(Model::load(out, "cpu", "fp32").predict(img),
-                                              Model::load(out, "cuda", "fp32").predict(img));
-    EXPECT_LT(diff, 0.02 * range) << "written on " << device;
+    auto [diff, spread] = difference_and_spread(Model::load(out, "cpu", "fp32").predict(img),
+                                                Model::load(out, "cuda", "fp32").predict(img));
+    EXPECT_LT(diff, 0.05 * spread) << "written on " << device;
   }
 }
 

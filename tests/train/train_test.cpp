@@ -120,6 +120,19 @@ TEST(train, presets_and_options_check) {
   EXPECT_THROW(wider.merge_json(Json{{"augmentation", {{"scal_min", 1.0}}}}, "cfg"), Error);
 }
 
+// The warm-up's rate is the same whatever the run's length, also for a run shorter than the warm-up (the GPU
+// run's 100-step probe of a 200-step warm-up ran at the cosine's floor, 2 % of the rate, before this held).
+TEST(train, warm_up_rate_does_not_depend_on_the_run_length) {
+  TrainOptions o = TrainOptions::preset_options("cpu");
+  o.warmup_steps = 200;
+  for (int64_t step : {0, 50, 99, 199}) {
+    const double long_run = o.learning_rate_at(step, 12000, 600);
+    EXPECT_DOUBLE_EQ(o.learning_rate_at(step, 100, 600), long_run) << step;
+    EXPECT_DOUBLE_EQ(long_run, o.learning_rate * (step + 1) / 200.0) << step;
+  }
+  EXPECT_DOUBLE_EQ(o.learning_rate_at(12000, 12000, 600), o.learning_rate * o.lr_min_factor);  // the floor at the end
+}
+
 TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
   test::TempDir dir;
   fs::path scene = test::small_synthetic_scene("room", 64, 48, 24, 6, 11);
