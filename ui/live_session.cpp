@@ -133,9 +133,8 @@ void LiveSession::body(Job& job) {
         Frame f = native.load(out.id);
         out.load_ms = ms_since(t0);
         out.color = small_copy(f.color);
-        std::vector<Correspondence> c = grid_correspondences(f.coords, f.camera, out.camera, oracle.grid);
-        perturb_correspondences(c, oracle, oracle_noise_seed(r.seed, out.split_index));
-        SolverResult s = solve_pose(c, out.camera, r.solver, oracle_solver_seed(r.seed, out.split_index));
+        const SolverResult s =
+            run_frame(frame_input(f, out.camera), r.source, {}, r.solver, oracle.grid, r.seed).solver;
         out.solver_ms = s.timings.total_ms;
         out.evaluation = evaluate_frame(out.id.name(), s.success, s.world_from_cam, f.world_from_cam, s.inlier_count,
                                         s.timings.total_ms, oracle.thresholds);
@@ -151,8 +150,8 @@ void LiveSession::body(Job& job) {
         const Rigid3 world_from_cam_gt = native.load_world_from_cam(out.id);
         out.load_ms = ms_since(t0);
         out.color = small_copy(input);
-        LocalizeResult l = localize_image(*r.model, input, out.camera, r.solver, GridOptions{},
-                                          model_solver_seed(r.seed, out.split_index));
+        LocalizeResult l =
+            localize_image(*r.model, input, out.camera, r.solver, GridOptions{}, r.seed, frame_key(out.id));
         out.network_ms = l.network_ms;
         out.solver_ms = l.solver.timings.total_ms;
         out.evaluation = evaluate_frame(out.id.name(), l.solver.success, l.solver.world_from_cam, world_from_cam_gt,

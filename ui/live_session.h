@@ -38,7 +38,7 @@ struct LiveRequest {
 
 struct LiveFrame {
   int position = 0;     // in the sequence
-  int split_index = 0;  // in the test split (seeds)
+  int split_index = 0;  // in the test split (for display; the seeds follow from the frame: frame_seeds)
   FrameId id;
   FrameEvaluation evaluation;  // success, errors, within, inliers, time; both poses
   PinholeCamera camera;        // the full-resolution camera the pose refers to

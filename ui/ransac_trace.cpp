@@ -7,8 +7,6 @@
 #include <limits>
 
 #include "core/error.h"
-
-#include "core/rng.h"
 #include "solver/ransac.h"
 
 namespace scr::ui {
@@ -32,17 +30,10 @@ std::vector<Mark> marks_of(const PnpProblem& problem, size_t n, const Rigid3& ca
 
 }  // namespace
 
-std::string CoordinateSource::label() const {
-  if (!oracle) return "model";
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "ground truth, noise %g px, %g%% outliers (%s)", noise_px, outlier_ratio * 100.0,
-                outlier_mode.c_str());
-  return buf;
-}
-
 OracleOptions oracle_options(const CoordinateSource& s, const SolverOptions& solver, uint64_t seed) {
   OracleOptions o;
   o.noise_px = s.noise_px;
+  o.noise_m = s.noise_m;
   o.outlier_ratio = s.outlier_ratio;
   o.outlier_mode = s.outlier_mode;
   o.seed = seed;
@@ -51,29 +42,12 @@ OracleOptions oracle_options(const CoordinateSource& s, const SolverOptions& sol
   return o;
 }
 
-uint64_t model_solver_seed(uint64_t seed, int index) { return Rng::derive(seed, static_cast<uint64_t>(index)); }
-uint64_t oracle_noise_seed(uint64_t seed, int index) {
-  return Rng::derive(Rng::derive(seed, 1), static_cast<uint64_t>(index));
-}
-uint64_t oracle_solver_seed(uint64_t seed, int index) {
-  return Rng::derive(Rng::derive(seed, 2), static_cast<uint64_t>(index));
-}
-
-void oracle_correspondences(RansacRun& run, const Frame& frame, const PinholeCamera& image_camera,
-                            const OracleOptions& options, uint64_t noise_seed) {
-  run.correspondences = grid_correspondences(frame.coords, frame.camera, image_camera, options.grid);
-  std::vector<Eigen::Vector3d> before;
-  for (const Correspondence& c : run.correspondences) before.push_back(c.p_world);
-  perturb_correspondences(run.correspondences, options, noise_seed);
-  run.planted.assign(run.correspondences.size(), 0);
-  for (size_t i = 0; i < before.size(); ++i)
-    run.planted[i] = is_usable(run.correspondences[i]) && run.correspondences[i].p_world != before[i];
-}
-
-void solve_and_analyse(RansacRun& run, const SolverOptions& solver, uint64_t solver_seed) {
+void take_frame_run(RansacRun& run, FrameRun&& frame_run, const SolverOptions& solver) {
   run.solver = solver;
-  run.solver.trace = true;
-  run.result = solve_pose(run.correspondences, run.image_camera, run.solver, solver_seed);
+  run.correspondences = std::move(frame_run.correspondences);
+  run.planted = std::move(frame_run.planted);
+  run.result = std::move(frame_run.solver);
+  run.network_ms = frame_run.network_ms;
   const size_t n = run.correspondences.size();
   const PnpProblem problem(run.correspondences, run.image_camera);
   std::vector<int> scratch(std::max(1, problem.size()));

@@ -1,8 +1,8 @@
-// The RANSAC player's plain data (no OpenGL, no network): where the correspondences come from (a model's
-// prediction or, like `scr localize --oracle`, the ground truth with planted noise and outliers), the seeds that
-// make a frame's run equal to the CLI's for the same frame, one solver run with its trace, and what each step
-// of the trace shows (per hypothesis: which correspondences it counts as inliers; per refinement step: the
-// inliers it started from and how much the pose moved).
+// The RANSAC player's plain data (no OpenGL, no network): one frame's run of the engine's pipeline
+// (eval/frame_pipeline.h: a model's prediction or, like `scr localize --oracle`, the ground truth with planted
+// noise and outliers; the frame's seeds follow from its name, so the run is the CLI's for the same frame) with
+// the solver's trace, and what each step of the trace shows (per hypothesis: which correspondences it counts
+// as inliers; per refinement step: the inliers it started from and how much the pose moved).
 #pragma once
 
 #include <cstdint>
@@ -18,24 +18,12 @@
 
 namespace scr::ui {
 
-// Where the Studio's tools (RANSAC player, inspector, live localisation) take scene coordinates from.
-struct CoordinateSource {
-  bool oracle = false;               // false: the loaded model's prediction; true: the frame's ground truth
-  double noise_px = 0;               // oracle: Gaussian pixel noise, original image pixels (--noise-px)
-  double outlier_ratio = 0;          // oracle: share of sampled correspondences made gross outliers (--outliers)
-  std::string outlier_mode = "box";  // oracle: box | shuffle (--outlier-mode)
-  std::string label() const;         // "model" / "ground truth, noise 2 px, 30% outliers (box)"
-};
+// Where the Studio's tools (RANSAC player, inspector, live localisation) take scene coordinates from: the
+// engine's source (eval/frame_pipeline.h), so a tool runs a frame as every other caller does.
+using CoordinateSource = scr::CoordinateSource;
 
 // The oracle options of a source (seed and solver as given), as `scr localize --oracle` builds them.
 OracleOptions oracle_options(const CoordinateSource& source, const SolverOptions& solver, uint64_t seed);
-
-// The seeds of test frame `index` (its position in the test split), so a tool's run of that frame is the CLI's:
-// model source: solver seed derive(seed, index) (engine/reloc evaluate_model, `scr eval`); oracle source: noise
-// derive(derive(seed, 1), index) and solver derive(derive(seed, 2), index) (engine/eval localize_oracle).
-uint64_t model_solver_seed(uint64_t seed, int index);
-uint64_t oracle_noise_seed(uint64_t seed, int index);
-uint64_t oracle_solver_seed(uint64_t seed, int index);
 
 // What a step of the player shows of one correspondence.
 enum class Mark : uint8_t { kUnusable = 0, kOutlier = 1, kInlier = 2 };
@@ -52,7 +40,7 @@ struct RefinementView {
 // One frame's solver run with everything the player draws. Indices are into `correspondences`.
 struct RansacRun {
   FrameId id;
-  int index = -1;  // position in its split (seeds)
+  int index = -1;  // position in its split (for display; the seeds follow from `id`)
   std::string source_label;
   uint64_t seed = 1;
   uint64_t request_id = 0;  // echoed from the request
@@ -72,13 +60,9 @@ struct RansacRun {
   std::string error;  // why there is no run (no model, unreadable frame)
 };
 
-// Runs the solver with its trace on `correspondences` and fills the marks, refinement views and errors.
-void solve_and_analyse(RansacRun& run, const SolverOptions& solver, uint64_t solver_seed);
-
-// The oracle's correspondences of a loaded frame: the grid on its ground truth, the noise and outliers planted
-// with `noise_seed` (perturb_correspondences), `planted` set where the point changed.
-void oracle_correspondences(RansacRun& run, const Frame& frame, const PinholeCamera& image_camera,
-                            const OracleOptions& options, uint64_t noise_seed);
+// Takes a run of the pipeline (run_frame with solver.trace on) into `run` and fills the marks, refinement
+// views and errors from its trace (run.image_camera and run.world_from_cam_gt must be set).
+void take_frame_run(RansacRun& run, FrameRun&& frame_run, const SolverOptions& solver);
 
 // "key=value" for the player's solver options (the Studio's --solver flag): hypotheses (or K),
 // inlier_threshold_px (tau), refinement_steps (R), refinement_max_inliers (P), refinement_min_inliers (Q), seed.

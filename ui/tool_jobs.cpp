@@ -41,14 +41,15 @@ RansacRun run_ransac_request(RansacScenes& scenes, const RansacRequest& r) {
     if (run.index < 0) run.index = index_in(native.frames(Split::kTrain), r.id);
     if (run.index < 0) throw Error(r.id.name() + " is not a frame of this scene");
     run.image_camera = native.full_camera(r.id);
+    SolverOptions solver = r.solver;
+    solver.trace = true;
     if (r.source.oracle) {
+      // As localize_oracle: the frame's ground truth at the scene's resolution.
       Frame f = native.load(r.id);
       run.color = f.color;
       run.world_from_cam_gt = f.world_from_cam;
-      const OracleOptions o = oracle_options(r.source, r.solver, r.seed);
-      o.check();
-      oracle_correspondences(run, f, run.image_camera, o, oracle_noise_seed(r.seed, run.index));
-      solve_and_analyse(run, r.solver, oracle_solver_seed(r.seed, run.index));
+      take_frame_run(run, run_frame(frame_input(f, run.image_camera), r.source, {}, solver, GridOptions{}, r.seed),
+                     solver);
     } else {
       if (!r.model || r.model->empty()) throw Error("no model loaded (load one, or choose ground truth as the source)");
       // As evaluate_model: the colour at the network's input size, the solver on the full-resolution camera.
@@ -57,13 +58,10 @@ RansacRun run_ransac_request(RansacScenes& scenes, const RansacRequest& r) {
       Frame f = in.load(r.id);
       run.world_from_cam_gt = f.world_from_cam;
       run.color = read_color_image(native.paths(r.id).color);
-      const auto t0 = Clock::now();
-      cv::Mat coords = r.model->predict(f.color);
-      run.network_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      run.correspondences =
-          grid_correspondences(coords, run.image_camera.scaled_to(coords.cols, coords.rows), run.image_camera, {});
-      run.planted.assign(run.correspondences.size(), 0);
-      solve_and_analyse(run, r.solver, model_solver_seed(r.seed, run.index));
+      take_frame_run(run,
+                     run_frame(frame_input(f, run.image_camera), r.source, model_predictor(*r.model), solver,
+                               GridOptions{}, r.seed),
+                     solver);
     }
   } catch (const std::exception& e) {
     run.error = e.what();

@@ -22,14 +22,15 @@ struct RansacRequest {
   FrameId id;
   CoordinateSource source;
   SolverOptions solver;  // K, tau, R, P, Q (trace is switched on)
-  uint64_t seed = 1;     // the base seed (frame i's seeds: ransac_trace.h)
+  uint64_t seed = 1;     // the base seed (the frame's seeds follow from it and the frame: frame_seeds)
   uint64_t request_id = 0;
 };
 
 // Model source: the frame's colour at the model's input size (as evaluate_model loads it) through the network,
 // the grid, the solver. Oracle source: the frame's ground truth at the scene's resolution with the oracle's
-// noise and outliers (as localize_oracle). The frame's index is its position in the test split (or, for a
-// training frame, in the training split). `scenes` caches the opened scenes between calls (native, input size).
+// noise and outliers (as localize_oracle). Both through the engine's run_frame (eval/frame_pipeline.h). The
+// run's index is the frame's position in the test split (or, for a training frame, in the training split), for
+// display. `scenes` caches the opened scenes between calls (native, input size).
 struct RansacScenes {
   std::optional<Scene> native, at_input;
 };

@@ -187,7 +187,7 @@ void add_solver_options(Args& args) {
       .option("refinement-min-inliers", "Q", "stop refining below this many inliers",
               std::to_string(d.refinement_min_inliers))
       .option("threads", "N", "solver threads per frame (0 = all cores); the pose does not depend on it", "1")
-      .option("seed", "N", "seed of the solver (and of the oracle's noise and outliers)", "1");
+      .option("seed", "N", "base seed of the solver (and of the oracle's noise and outliers); a frame's seeds follow from it and the frame's name", "1");
 }
 
 SolverOptions solver_options_from(const Args& args) {

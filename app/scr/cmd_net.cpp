@@ -404,7 +404,8 @@ int localize_with_model(const Args& args) {
     const std::string& path = args.positionals()[i];
     cv::Mat color = read_color_image(path);
     const PinholeCamera cam = camera.scaled_to(color.cols, color.rows);  // the same camera at its own size
-    LocalizeResult r = localize_image(model, color, cam, so, GridOptions{}, Rng::derive(args.get_u64("seed"), i));
+    // The image's key: a scene frame's own (seq-XX/frame-NNNNNN.color.png), so it gets scr eval's pose.
+    LocalizeResult r = localize_image(model, color, cam, so, GridOptions{}, args.get_u64("seed"), image_key(path));
     if (!r.solver.success) {
       std::fprintf(stderr, "%s: no pose (%s)\n", path.c_str(), r.solver.reason.c_str());
       ++failures;

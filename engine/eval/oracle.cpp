@@ -10,15 +10,21 @@
 namespace scr {
 
 void OracleOptions::check() const {
-  check_range("noise_px", noise_px, 0.0, 1e4);
-  check_range("noise_m", noise_m, 0.0, 1e3);
-  check_range("outlier_ratio", outlier_ratio, 0.0, 1.0);
-  check_that(outlier_mode == "box" || outlier_mode == "shuffle", "outlier_mode",
-             "must be box or shuffle, not '" + outlier_mode + "'");
+  source().check();  // noise_px, noise_m, outlier_ratio, outlier_mode
   grid.check();
   solver.check();
   thresholds.check();
   histograms.check();
+}
+
+CoordinateSource OracleOptions::source() const {
+  CoordinateSource s;
+  s.oracle = true;
+  s.noise_px = noise_px;
+  s.noise_m = noise_m;
+  s.outlier_ratio = outlier_ratio;
+  s.outlier_mode = outlier_mode;
+  return s;
 }
 
 std::vector<FrameEvaluation> OracleRun::evaluations() const {
@@ -77,7 +83,7 @@ OracleRun localize_oracle(const Scene& scene, const OracleOptions& options,
   run.scene = scene.name();
   const std::vector<FrameId>& ids = scene.frames(Split::kTest);
   const int total = static_cast<int>(ids.size());
-  const uint64_t noise_seed = Rng::derive(options.seed, 1), solver_seed = Rng::derive(options.seed, 2);
+  const CoordinateSource source = options.source();
   for (int i = 0; i < total; ++i) {
     const FrameId& id = ids[i];
     std::optional<Frame> frame = scene.load_or_skip(id);
@@ -86,12 +92,12 @@ OracleRun localize_oracle(const Scene& scene, const OracleOptions& options,
       continue;
     }
     // The frame camera at full resolution: pixels of the correspondences are in its units.
-    const PinholeCamera image_camera = scene.full_camera(id);
-    std::vector<Correspondence> corr = grid_correspondences(frame->coords, frame->camera, image_camera, options.grid);
+    const FrameRun fr =
+        run_frame(frame_input(*frame, scene.full_camera(id)), source, {}, options.solver, options.grid, options.seed);
+    const SolverResult& r = fr.solver;
     OracleFrame of;
-    for (const Correspondence& c : corr) of.correspondences += is_usable(c);
-    of.outliers = perturb_correspondences(corr, options, Rng::derive(noise_seed, static_cast<uint64_t>(i)));
-    SolverResult r = solve_pose(corr, image_camera, options.solver, Rng::derive(solver_seed, static_cast<uint64_t>(i)));
+    of.correspondences = fr.usable;
+    of.outliers = fr.outliers;
     of.status = r.status;
     of.reason = r.reason;
     of.timings = r.timings;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "data/scene.h"
+#include "eval/frame_pipeline.h"
 #include "eval/pose_metrics.h"
 #include "eval/report.h"
 #include "solver/correspondences.h"
@@ -22,13 +23,14 @@ struct OracleOptions {
   double outlier_ratio = 0;  // F: this share (rounded) of the valid sampled correspondences become gross outliers
   std::string outlier_mode = "box";  // "box": a point drawn uniformly from the bounding box of the frame's valid
                                      // sampled points; "shuffle": the scene point of another correspondence
-  uint64_t seed = 1;                 // noise and outliers of frame i: derive(derive(seed, 1), i); solver: derive(.., 2)
+  uint64_t seed = 1;                 // base seed; a frame's seeds follow from it and the frame (frame_seeds)
   GridOptions grid;                  // N = 40 x 40
   SolverOptions solver;              // K, tau, R, P, Q, threads
   PoseThresholds thresholds;         // 5 cm, 5 degrees
   HistogramOptions histograms;
 
   void check() const;
+  CoordinateSource source() const;  // the ground-truth source with these noise and outlier settings
 };
 
 struct OracleFrame {
@@ -53,8 +55,9 @@ struct OracleRun {
   std::vector<PoseEstimate> estimates() const;
 };
 
-// Runs every test frame of `scene` (at the scene's output resolution, SceneOptions width/height). The
-// coordinates come from Scene::load; correspondences take pixels in the original image's units.
+// Runs every test frame of `scene` (at the scene's output resolution, SceneOptions width/height) through
+// run_frame with the ground-truth source. The coordinates come from Scene::load; correspondences take pixels
+// in the original image's units.
 // progress(done, total) after each frame. Throws scr::Error when a frame cannot be loaded (unless the scene
 // skips bad frames).
 OracleRun localize_oracle(const Scene& scene, const OracleOptions& options,

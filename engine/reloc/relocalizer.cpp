@@ -1,7 +1,6 @@
 #include "reloc/relocalizer.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -10,13 +9,6 @@
 #include "solver/ransac.h"
 
 namespace scr {
-namespace {
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 void EvaluationOptions::check() const {
   solver.check();
@@ -26,15 +18,23 @@ void EvaluationOptions::check() const {
   for (double d : coordinate_thresholds_m) check_range("coordinate_thresholds_m", d, 1e-6, 100.0);
 }
 
+CoordinatePredictor model_predictor(const Model& model) {
+  return [&model](const cv::Mat& color) { return model.predict(color); };
+}
+
 LocalizeResult localize_image(const Model& model, const cv::Mat& color, const PinholeCamera& image_camera,
-                              const SolverOptions& solver, const GridOptions& grid, uint64_t seed) {
+                              const SolverOptions& solver, const GridOptions& grid, uint64_t seed, uint64_t key) {
+  FrameInput in;
+  in.key = key;
+  in.image_camera = image_camera;
+  in.color = color;
+  FrameRun run = run_frame(in, CoordinateSource{}, model_predictor(model), solver, grid, seed);
   LocalizeResult r;
-  auto t0 = std::chrono::steady_clock::now();
-  r.coords = model.predict(color);
-  r.network_ms = ms_since(t0);
-  r.coords_camera = image_camera.scaled_to(r.coords.cols, r.coords.rows);
-  r.correspondences = grid_correspondences(r.coords, r.coords_camera, image_camera, grid);
-  r.solver = solve_pose(r.correspondences, image_camera, solver, seed);
+  r.coords = std::move(run.coords);
+  r.coords_camera = run.coords_camera;
+  r.correspondences = std::move(run.correspondences);
+  r.solver = std::move(run.solver);
+  r.network_ms = run.network_ms;
   return r;
 }
 
@@ -66,7 +66,7 @@ EvaluationRun evaluate_model(const Scene& scene, const Model& model, const Evalu
     if (!f) continue;
     // The solver sees the original image's camera; the colour at input size is what the network sees.
     PinholeCamera full = scene.full_camera(ids[i]);
-    LocalizeResult r = localize_image(model, f->color, full, options.solver, options.grid, Rng::derive(options.seed, i));
+    LocalizeResult r = localize_image(model, f->color, full, options.solver, options.grid, options.seed, frame_key(ids[i]));
     EvaluatedFrame e;
     e.pose = evaluate_frame(ids[i].name(), r.solver.success, r.solver.world_from_cam, f->world_from_cam,
                             r.solver.inlier_count, r.solver.timings.total_ms + r.network_ms, options.thresholds);

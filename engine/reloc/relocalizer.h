@@ -9,6 +9,7 @@
 
 #include "data/scene.h"
 #include "eval/coordinate_metrics.h"
+#include "eval/frame_pipeline.h"
 #include "eval/pose_metrics.h"
 #include "net/model.h"
 #include "solver/solver.h"
@@ -23,11 +24,16 @@ struct LocalizeResult {
   double network_ms = 0;     // forward pass (with resizing)
 };
 
-// `color` is the original colour image (CV_8UC3 RGB) and `image_camera` its intrinsics (any resolution;
-// the image is resized to the model's input size). Pixel positions given to the solver are in the original
-// image's units, so tau keeps its meaning.
+// The model as the pipeline's coordinate source (eval/frame_pipeline.h).
+CoordinatePredictor model_predictor(const Model& model);
+
+// run_frame with the model as the source. `color` is the colour image (CV_8UC3 RGB) and `image_camera` the
+// original image's intrinsics (any resolution; the image is resized to the model's input size). Pixel
+// positions given to the solver are in the original image's units, so tau keeps its meaning. `seed` is the
+// base seed and `key` the frame's (frame_key of a scene frame, image_key of an image file): the solver's seed
+// is frame_seeds(seed, key).solver, wherever the frame is run.
 LocalizeResult localize_image(const Model& model, const cv::Mat& color, const PinholeCamera& image_camera,
-                              const SolverOptions& solver, const GridOptions& grid, uint64_t seed);
+                              const SolverOptions& solver, const GridOptions& grid, uint64_t seed, uint64_t key);
 
 struct EvaluationOptions {
   SolverOptions solver;              // the paper's K, tau, R, P, Q
@@ -35,7 +41,7 @@ struct EvaluationOptions {
   PoseThresholds thresholds;         // 5 cm, 5 degrees
   std::vector<double> coordinate_thresholds_m = {0.05, 0.10};  // Table 4 distances
   int max_frames = 0;                // 0 = every test frame; else this many, evenly spaced
-  uint64_t seed = 1;                 // solver seed of frame i is derive(seed, i)
+  uint64_t seed = 1;                 // base seed; a frame's solver seed is frame_seeds(seed, frame_key(id))
   bool keep_coords = false;          // keep each frame's predicted and ground-truth coordinates in the result
   void check() const;
 };
@@ -66,7 +72,8 @@ struct EvaluationRun {
 using EvaluatedFrameSink = std::function<void(const EvaluatedFrame&, const cv::Mat& predicted, const cv::Mat& truth)>;
 
 // Localises the scene's test frames (loaded at the model's input resolution for the coordinate metrics;
-// poses use the full-resolution camera). progress(done, total) after each frame; a true return of
+// poses use the full-resolution camera), each through localize_image, so a frame's pose does not depend on
+// max_frames. progress(done, total) after each frame; a true return of
 // `should_stop` ends the run early with the frames so far.
 EvaluationRun evaluate_model(const Scene& scene, const Model& model, const EvaluationOptions& options,
                              const std::function<void(int, int)>& progress = {},

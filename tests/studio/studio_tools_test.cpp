@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -26,9 +27,12 @@
 #include "inspector_table.h"
 #include "live_session.h"
 #include "ransac_trace.h"
+#include "reloc/relocalizer.h"
 #include "scene_geometry.h"
 #include "studio_test_util.h"
+#include "tool_jobs.h"
 #include "train/train_options.h"
+#include "train/training_session.h"
 
 namespace scr {
 namespace {
@@ -190,11 +194,11 @@ TEST(studio, ransac_player_marks_the_sampled_points_inliers_and_outliers) {
   o.solver.hypotheses = 64;
   const Frame f = s.load(id);
   const PinholeCamera cam = s.full_camera(id);
-  std::vector<Correspondence> corr = grid_correspondences(f.coords, f.camera, cam, o.grid);
-  perturb_correspondences(corr, o, Rng::derive(Rng::derive(1, 1), index));
   SolverOptions so = o.solver;
   so.trace = true;
-  const SolverResult r = solve_pose(corr, cam, so, Rng::derive(Rng::derive(1, 2), index));
+  const FrameRun run = run_frame(frame_input(f, cam), o.source(), {}, so, o.grid, 1);
+  const std::vector<Correspondence>& corr = run.correspondences;
+  const SolverResult& r = run.solver;
   ASSERT_TRUE(r.success);
   int k = 0;  // the first valid hypothesis that is not the winner
   while (k < 64 && (!r.trace.hypotheses[k].valid || k == r.trace.winner)) ++k;
@@ -422,17 +426,18 @@ TEST(studio, worst_first_puts_failures_then_the_furthest_outside_the_box) {
 TEST(studio, trace_marks_are_the_solvers_inliers) {
   Scene s = Scene::open(scene());
   const FrameId id = s.frames(Split::kTest)[0];
-  OracleOptions o;
-  o.noise_px = 1;
-  o.outlier_ratio = 0.4;
+  CoordinateSource source;
+  source.oracle = true;
+  source.noise_px = 1;
+  source.outlier_ratio = 0.4;
   ui::RansacRun run;
   run.image_camera = s.full_camera(id);
   const Frame f = s.load(id);
   run.world_from_cam_gt = f.world_from_cam;
-  ui::oracle_correspondences(run, f, run.image_camera, o, 5);
   SolverOptions so;
   so.hypotheses = 32;
-  ui::solve_and_analyse(run, so, 6);
+  so.trace = true;
+  ui::take_frame_run(run, run_frame(frame_input(f, run.image_camera), source, {}, so, GridOptions{}, 5), so);
   ASSERT_TRUE(run.result.success);
   const int planted = static_cast<int>(std::count(run.planted.begin(), run.planted.end(), 1));
   EXPECT_NEAR(planted, 0.4 * run.result.usable_correspondences, 1.0);
@@ -531,6 +536,123 @@ TEST(studio, live_session_gives_the_oracles_results_and_seeks) {
   bad.sequence = "seq-99";
   bad.source.oracle = true;
   EXPECT_NE(test::error_of([&] { ui::LiveSession x(bad); }).find("seq-99"), std::string::npos);
+}
+
+// One frame, one pose (issue 17): every caller runs a frame through the engine's run_frame with seeds from
+// the frame's name, so the same frame gets the same pose, bit for bit, from scr eval on all test frames, on a
+// subset, scr localize on the frame's image file, the RANSAC player, the failure inspector (on a subset) and
+// live localisation. (With seeds from a frame's position in the frames run, a subset's frames got other poses.)
+TEST(studio, a_frame_gets_one_pose_from_every_caller) {
+  test::TempDir tmp;
+  const fs::path dir = test::small_synthetic_scene("room", 160, 120, 8, 6, 21);
+  // A model with some signal (the solver must find poses for the comparison to mean anything): a short fit.
+  TrainRequest req;
+  req.scene_dir = dir;
+  req.out_dir = tmp.path() / "model";
+  req.options = TrainOptions::preset_options("cpu");
+  req.options.width = 0.25;
+  req.options.levels = 5;
+  req.options.replicas = 1;
+  req.options.batch_size = 4;
+  req.options.augment = false;
+  req.options.max_steps = 120;
+  req.options.warmup_steps = 10;
+  req.options.validate_every = 0;
+  req.options.validation_frames = 2;
+  req.options.device = "cpu";
+  {
+    TrainingSession session(req);
+    session.start();
+    session.wait();
+  }
+  auto model = std::make_shared<const Model>(Model::load(req.out_dir, "cpu"));
+  Scene scene = Scene::open(dir);
+  const std::vector<FrameId>& test = scene.frames(Split::kTest);
+  ASSERT_EQ(test.size(), 6u);
+
+  EvaluationOptions all_options;
+  const EvaluationRun all = evaluate_model(scene, *model, all_options);
+  ASSERT_EQ(all.frames.size(), 6u);
+  std::map<std::string, FrameEvaluation> truth;  // the full evaluation's result per frame
+  int solved = 0;
+  for (const EvaluatedFrame& f : all.frames) {
+    truth[f.pose.frame] = f.pose;
+    solved += f.pose.success;
+  }
+  ASSERT_GE(solved, 3) << "the tiny model should give poses";
+  auto expect_same = [&](const std::string& caller, const std::string& frame, bool success, const Rigid3& est,
+                         int inliers) {
+    ASSERT_TRUE(truth.count(frame)) << caller << ": " << frame;
+    const FrameEvaluation& t = truth.at(frame);
+    EXPECT_EQ(success, t.success) << caller << ": " << frame;
+    EXPECT_EQ(inliers, t.inliers) << caller << ": " << frame;
+    if (success && t.success) {
+      EXPECT_TRUE(est.matrix() == t.world_from_cam_est.matrix()) << caller << ": " << frame;
+    }
+  };
+
+  // scr eval on a subset (3 of 6, evenly spaced: positions 0, 2, 5).
+  EvaluationOptions subset_options;
+  subset_options.max_frames = 3;
+  const EvaluationRun subset = evaluate_model(scene, *model, subset_options);
+  ASSERT_EQ(subset.frames.size(), 3u);
+  for (const EvaluatedFrame& f : subset.frames)
+    expect_same("eval --frames 3", f.pose.frame, f.pose.success, f.pose.world_from_cam_est, f.pose.inliers);
+
+  // scr localize on the frames' image files (the full-resolution colour, the scene's camera).
+  for (const FrameId& id : test) {
+    const fs::path image = scene.paths(id).color;
+    const LocalizeResult r = localize_image(*model, read_color_image(image), scene.full_camera(id), SolverOptions{},
+                                            GridOptions{}, 1, image_key(image));
+    expect_same("localize", id.name(), r.solver.success, r.solver.world_from_cam, r.solver.inlier_count);
+  }
+
+  // The RANSAC player (trace on) on every test frame.
+  ui::RansacScenes scenes;
+  for (const FrameId& id : test) {
+    ui::RansacRequest rr;
+    rr.model = model;
+    rr.scene_dir = dir;
+    rr.id = id;
+    const ui::RansacRun run = ui::run_ransac_request(scenes, rr);
+    ASSERT_TRUE(run.error.empty()) << run.error;
+    expect_same("player", id.name(), run.result.success, run.result.world_from_cam, run.result.inlier_count);
+  }
+
+  // The failure inspector on 3 frames.
+  ui::EvaluationRequest er;
+  er.model = model;
+  er.scene_dir = dir;
+  er.max_frames = 3;
+  const ui::InspectorRun inspected = ui::run_evaluation(er, [] { return false; });
+  ASSERT_TRUE(inspected.error.empty()) << inspected.error;
+  ASSERT_EQ(inspected.rows.size(), 3u);
+  for (const ui::InspectorRow& row : inspected.rows)
+    expect_same("inspector", row.id.name(), row.success, row.world_from_cam_est, row.inliers);
+
+  // Live localisation of the first test sequence.
+  ui::LiveRequest lr;
+  lr.model = model;
+  lr.scene_dir = dir;
+  lr.sequence = test[0].sequence;
+  ui::LiveSession live(lr);
+  live.start();
+  int seen = 0;
+  for (int spin = 0; spin < 4000 && (live.running() || seen == 0); ++spin) {
+    while (auto f = live.poll()) {
+      ASSERT_TRUE(f->error.empty()) << f->error;
+      expect_same("live", f->id.name(), f->evaluation.success, f->evaluation.world_from_cam_est,
+                  f->evaluation.inliers);
+      ++seen;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  while (auto f = live.poll()) {
+    expect_same("live", f->id.name(), f->evaluation.success, f->evaluation.world_from_cam_est, f->evaluation.inliers);
+    ++seen;
+  }
+  EXPECT_TRUE(live.finished()) << live.error();
+  EXPECT_EQ(seen, live.frame_count());
 }
 
 }  // namespace scr
