@@ -1,7 +1,10 @@
 #include "cli.h"
 
+#include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "core/fs.h"
@@ -50,6 +53,10 @@ const Args::Spec* Args::find(const std::string& name) const {
 bool Args::parse(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     std::string a = argv[i];
+    if (a == "-h") {  // as --help, in every command
+      std::cout << help();
+      return false;
+    }
     if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
       std::string name = a.substr(2), value;
       bool inline_value = false;
@@ -103,16 +110,22 @@ std::string Args::get(const std::string& name) const {
 int Args::get_int(const std::string& name) const {
   std::string v = get(name);
   char* end = nullptr;
+  errno = 0;
   long x = std::strtol(v.c_str(), &end, 10);
   if (v.empty() || *end) throw UsageError("option --" + name + ": '" + v + "' is not an integer");
+  if (errno == ERANGE || x < std::numeric_limits<int>::min() || x > std::numeric_limits<int>::max())
+    throw UsageError("option --" + name + ": " + v + " is out of range (at most " +
+                     std::to_string(std::numeric_limits<int>::max()) + ")");
   return static_cast<int>(x);
 }
 
 uint64_t Args::get_u64(const std::string& name) const {
   std::string v = get(name);
   char* end = nullptr;
+  errno = 0;
   unsigned long long x = std::strtoull(v.c_str(), &end, 10);
   if (v.empty() || *end || v[0] == '-') throw UsageError("option --" + name + ": '" + v + "' is not a non-negative integer");
+  if (errno == ERANGE) throw UsageError("option --" + name + ": " + v + " is out of range (at most 2^64 - 1)");
   return x;
 }
 
@@ -121,6 +134,7 @@ double Args::get_double(const std::string& name) const {
   char* end = nullptr;
   double x = std::strtod(v.c_str(), &end);
   if (v.empty() || *end) throw UsageError("option --" + name + ": '" + v + "' is not a number");
+  if (!std::isfinite(x)) throw UsageError("option --" + name + ": " + v + " is out of range (not a finite number)");
   return x;
 }
 

@@ -60,7 +60,26 @@ TEST(cli, every_command_has_a_help_without_duplicate_options) {
       EXPECT_TRUE(seen.insert(m[1]).second) << "scr " << c << ": --" << m[1] << " listed twice";
     }
     EXPECT_TRUE(seen.count("help")) << c;
+    auto [rc_h, help_h] = capture(scr_command() + " " + c + " -h");  // -h is --help everywhere
+    EXPECT_EQ(rc_h, 0) << c << " -h:\n" << help_h;
+    EXPECT_EQ(help_h, help) << c;
   }
+}
+
+// Numbers a flag cannot hold are usage errors (exit 2) naming the flag, not a silent wrap-around or infinity.
+TEST(cli, out_of_range_numbers_are_usage_errors_naming_the_flag) {
+  for (const std::string& args : {std::string("train --print-config --steps 99999999999"),
+                                  std::string("train --print-config --lr 1e999"),
+                                  std::string("train --print-config --seed 99999999999999999999999"),
+                                  std::string("localize --oracle --scene /nonexistent --hypotheses -99999999999")}) {
+    auto [rc, text] = capture(scr_command() + " " + args);
+    EXPECT_EQ(rc, 2) << args << ":\n" << text;
+    const std::string flag = args.substr(args.rfind("--"), args.rfind(' ') - args.rfind("--"));
+    EXPECT_NE(text.find("option " + flag), std::string::npos) << args << ":\n" << text;
+    EXPECT_NE(text.find("out of range"), std::string::npos) << args << ":\n" << text;
+  }
+  auto [rc, text] = capture(scr_command() + " train --print-config --steps 2000000000");  // max_steps's largest
+  EXPECT_EQ(rc, 0) << text;
 }
 
 // `scr train --print-config ARGS`, parsed; a failed run or unparsable output fails the test.
