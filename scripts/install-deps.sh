@@ -14,7 +14,7 @@ for arg in "$@"; do
   esac
 done
 
-pkgs=(build-essential cmake pkg-config ccache git
+pkgs=(build-essential cmake pkg-config ccache git clang-format
       libtorch-dev libopenblas0-openmp libopencv-dev libeigen3-dev libgtest-dev libstb-dev nlohmann-json3-dev zlib1g-dev)
 # libopenblas0-openmp: LibTorch's CPU convolutions (backward) call BLAS; without it Debian falls back to the
 # reference libblas and training is ~10x slower (docs/training.md).

@@ -70,8 +70,8 @@ PredictedFrame predict_frame(std::optional<Scene>& scene, const PredictRequest& 
     Scene& s = scene_for(scene, request.scene_dir, request.options);
     Frame f = s.load(request.id);
     PinholeCamera camera = f.camera;
-    LocalizeResult r =
-        localize_image(*request.model, f.color, camera, SolverOptions{}, GridOptions{}, request.seed, frame_key(request.id));
+    LocalizeResult r = localize_image(*request.model, f.color, camera, SolverOptions{}, GridOptions{}, request.seed,
+                                      frame_key(request.id));
     out.coords = r.coords;
     out.image_camera = camera;
     out.pose_found = r.solver.success;

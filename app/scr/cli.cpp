@@ -92,7 +92,8 @@ bool Args::parse(int argc, char** argv) {
     many = many || p.many;
   }
   if (positionals_.size() < required)
-    throw UsageError("missing argument <" + pos_specs_[positionals_.size()].name + "> (see scr " + command_ + " --help)");
+    throw UsageError("missing argument <" + pos_specs_[positionals_.size()].name + "> (see scr " + command_ +
+                     " --help)");
   if (!many && positionals_.size() > pos_specs_.size())
     throw UsageError("unexpected argument '" + positionals_[pos_specs_.size()] + "' (see scr " + command_ + " --help)");
   return true;
@@ -124,7 +125,8 @@ uint64_t Args::get_u64(const std::string& name) const {
   char* end = nullptr;
   errno = 0;
   unsigned long long x = std::strtoull(v.c_str(), &end, 10);
-  if (v.empty() || *end || v[0] == '-') throw UsageError("option --" + name + ": '" + v + "' is not a non-negative integer");
+  if (v.empty() || *end || v[0] == '-')
+    throw UsageError("option --" + name + ": '" + v + "' is not a non-negative integer");
   if (errno == ERANGE) throw UsageError("option --" + name + ": " + v + " is out of range (at most 2^64 - 1)");
   return x;
 }
@@ -152,7 +154,8 @@ std::pair<int, int> Args::get_size(const std::string& name) const {
 std::string Args::help() const {
   std::ostringstream os;
   os << "usage: scr " << command_;
-  for (const Pos& p : pos_specs_) os << (p.required ? " " : " [") << p.name << (p.many ? "..." : "") << (p.required ? "" : "]");
+  for (const Pos& p : pos_specs_)
+    os << (p.required ? " " : " [") << p.name << (p.many ? "..." : "") << (p.required ? "" : "]");
   os << " [options]\n\n" << summary_ << "\n";
   if (!pos_specs_.empty()) {
     os << "\narguments:\n";
@@ -171,12 +174,17 @@ std::string Args::help() const {
 }
 
 void add_scene_options(Args& args, bool with_resolution) {
-  args.option("scene-config", "FILE", "scene config JSON (cameras, registration); default <scene>/scr_scene.json if present, else 7-Scenes values")
-      .option("registration", "MODE", "depth registration: calibrated (7-Scenes default) or none (registered depth); overrides the config")
+  args.option(
+          "scene-config", "FILE",
+          "scene config JSON (cameras, registration); default <scene>/scr_scene.json if present, else 7-Scenes values")
+      .option("registration", "MODE",
+              "depth registration: calibrated (7-Scenes default) or none (registered depth); overrides the config")
       .option("cache", "DIR", "cache directory for scene coordinates", default_cache_dir().string())
       .flag("no-cache", "do not read or write the scene-coordinate cache")
       .flag("skip-bad-frames", "warn about a bad frame (or a missing sequence) and go on instead of failing");
-  if (with_resolution) args.option("resolution", "WxH", "resample images, coordinates and intrinsics to WxH (e.g. 160x120); default native");
+  if (with_resolution)
+    args.option("resolution", "WxH",
+                "resample images, coordinates and intrinsics to WxH (e.g. 160x120); default native");
 }
 
 SceneOptions scene_options_from(const Args& args) {
@@ -201,7 +209,10 @@ void add_solver_options(Args& args) {
       .option("refinement-min-inliers", "Q", "stop refining below this many inliers",
               std::to_string(d.refinement_min_inliers))
       .option("threads", "N", "solver threads per frame (0 = all cores); the pose does not depend on it", "1")
-      .option("seed", "N", "base seed of the solver (and of the oracle's noise and outliers); a frame's seeds follow from it and the frame's name", "1");
+      .option("seed", "N",
+              "base seed of the solver (and of the oracle's noise and outliers); a frame's seeds follow from it and "
+              "the frame's name",
+              "1");
 }
 
 SolverOptions solver_options_from(const Args& args) {

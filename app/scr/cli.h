@@ -29,7 +29,7 @@ class Args {
   // Returns false if --help was asked for (help was printed to stdout). Throws UsageError otherwise.
   bool parse(int argc, char** argv);
 
-  bool has(const std::string& name) const;  // flag set, or option given on the command line
+  bool has(const std::string& name) const;         // flag set, or option given on the command line
   std::string get(const std::string& name) const;  // the value, or the declared default
   int get_int(const std::string& name) const;
   double get_double(const std::string& name) const;

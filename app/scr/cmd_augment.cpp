@@ -46,7 +46,9 @@ constexpr AugmentFlag kAugmentFlags[] = {
     {"near_m", "M", "3D: points at depth <= M in the new camera are dropped"},
     {"splat_max_radius_px", "PX", "3D: largest splat half-extent closing pinholes (0: none)"},
     {"splat_depth_ratio", "R", "3D: relative depth step that separates surfaces"},
-    {"subpixel_depth_ratio", "R", "2D: > 0 puts labels on the sampled position's ray where its 4 source pixels' depths differ by <= R times the nearest (0: nearest pixel)"},
+    {"subpixel_depth_ratio", "R",
+     "2D: > 0 puts labels on the sampled position's ray where its 4 source pixels' depths differ by <= R times the "
+     "nearest (0: nearest pixel)"},
 };
 
 std::string flag_name(const char* key) {

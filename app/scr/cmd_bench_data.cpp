@@ -21,7 +21,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 int cmd_bench_data(int argc, char** argv) {
-  Args args("bench data", "Scene-coordinate throughput (frames/s, cold and cached) and cross-frame consistency of the ground truth.");
+  Args args("bench data",
+            "Scene-coordinate throughput (frames/s, cold and cached) and cross-frame consistency of the ground truth.");
   args.option("scene", "DIR", "scene to measure (default: a 640x480 synthetic room rendered into a temporary folder)")
       .option("frames", "N", "frames to load for the throughput figures", "40")
       .option("gaps", "LIST", "frame gaps of the consistency pairs (comma-separated)", "3,10,20,39")
@@ -64,10 +65,12 @@ int cmd_bench_data(int argc, char** argv) {
   double fps_cold = run(cold), fps_fill = run(cached), fps_cached = run(cached);
   PinholeCamera cam = cold.camera();
   std::printf("scene-coordinate throughput, %dx%d, %d frames, one thread:\n", cam.width, cam.height, n);
-  std::printf("  cold (no cache)        %7.1f frames/s\n  cold + cache write     %7.1f frames/s\n  cached                 %7.1f frames/s\n",
-              fps_cold, fps_fill, fps_cached);
-  out["throughput"] = {{"width", cam.width}, {"height", cam.height}, {"frames", n}, {"cold_fps", fps_cold},
-                       {"cold_fill_fps", fps_fill}, {"cached_fps", fps_cached}};
+  std::printf(
+      "  cold (no cache)        %7.1f frames/s\n  cold + cache write     %7.1f frames/s\n  cached                 "
+      "%7.1f frames/s\n",
+      fps_cold, fps_fill, fps_cached);
+  out["throughput"] = {{"width", cam.width},   {"height", cam.height},      {"frames", n},
+                       {"cold_fps", fps_cold}, {"cold_fill_fps", fps_fill}, {"cached_fps", fps_cached}};
 
   // Cross-frame consistency for both registration modes.
   std::vector<int> gaps;
@@ -96,8 +99,12 @@ int cmd_bench_data(int argc, char** argv) {
       CrossFrameStats st = cross_frame_consistency(a, b);
       std::printf("  %-12s %-28s %-28s %14.2f %12.1f %9d\n", mode, a.id.name().c_str(), b.id.name().c_str(),
                   100 * st.median_3d_m, st.mean_abs_grey, st.pixels);
-      rows.push_back({{"registration", mode}, {"a", a.id.name()}, {"b", b.id.name()}, {"median_3d_m", st.median_3d_m},
-                      {"mean_abs_grey", st.mean_abs_grey}, {"pixels", st.pixels}});
+      rows.push_back({{"registration", mode},
+                      {"a", a.id.name()},
+                      {"b", b.id.name()},
+                      {"median_3d_m", st.median_3d_m},
+                      {"mean_abs_grey", st.mean_abs_grey},
+                      {"pixels", st.pixels}});
     }
   }
   out["consistency"] = rows;
@@ -107,7 +114,8 @@ int cmd_bench_data(int argc, char** argv) {
   return 0;
 }
 
-Command reg("bench data", "scene-coordinate throughput and cross-frame consistency of the ground truth", cmd_bench_data);
+Command reg("bench data", "scene-coordinate throughput and cross-frame consistency of the ground truth",
+            cmd_bench_data);
 
 }  // namespace
 }  // namespace scr::cli

@@ -73,7 +73,8 @@ int cmd_synth(int argc, char** argv) {
   if (fs::exists(out, ec)) fs::remove_all(out);
   fs::rename(partial, out, ec);
   if (ec) fail(out.string(), "cannot move the rendered scene into place (" + ec.message() + ")");
-  std::printf("rendered %d frames (%dx%d) into %s in %.1f s\n", r.frames, o.width, o.height, args.get("out").c_str(), r.seconds);
+  std::printf("rendered %d frames (%dx%d) into %s in %.1f s\n", r.frames, o.width, o.height, args.get("out").c_str(),
+              r.seconds);
   return 0;
 }
 
@@ -105,9 +106,10 @@ int cmd_scene_info(int argc, char** argv) {
   std::printf("colour camera  %dx%d  fx %.2f fy %.2f  cx %.2f cy %.2f\n", c.color.width, c.color.height, c.color.fx,
               c.color.fy, c.color.cx, c.color.cy);
   if (c.registration == Registration::kCalibrated)
-    std::printf("depth camera   %dx%d  fx %.2f fy %.2f  cx %.2f cy %.2f  (depth-to-colour extrinsic: t = %.4f %.4f %.4f m)\n",
-                c.depth.width, c.depth.height, c.depth.fx, c.depth.fy, c.depth.cx, c.depth.cy,
-                c.color_from_depth.translation.x(), c.color_from_depth.translation.y(), c.color_from_depth.translation.z());
+    std::printf(
+        "depth camera   %dx%d  fx %.2f fy %.2f  cx %.2f cy %.2f  (depth-to-colour extrinsic: t = %.4f %.4f %.4f m)\n",
+        c.depth.width, c.depth.height, c.depth.fx, c.depth.fy, c.depth.cx, c.depth.cy,
+        c.color_from_depth.translation.x(), c.color_from_depth.translation.y(), c.color_from_depth.translation.z());
 
   BoundingBox box;
   for (Split split : {Split::kTrain, Split::kTest}) {
@@ -138,23 +140,33 @@ int cmd_scene_info(int argc, char** argv) {
       }
     }
     double vd = read ? valid_depth / read : 0, vc = read ? valid_coords / read : 0;
-    std::printf("%-5s split    %zu frames in %zu sequences (%s); valid depth %.1f %%, valid coordinates %.1f %% (%zu frames read)\n",
-                to_string(split).c_str(), n, scene.sequences(split).size(), seqs.c_str(), 100 * vd, 100 * vc, read);
-    out[to_string(split)] = {{"frames", n}, {"sequences", scene.sequences(split)}, {"valid_depth_share", vd},
-                             {"valid_coordinate_share", vc}, {"frames_read", read}};
+    std::printf(
+        "%-5s split    %zu frames in %zu sequences (%s); valid depth %.1f %%, valid coordinates %.1f %% (%zu frames "
+        "read)\n",
+        to_string(split).c_str(), n, scene.sequences(split).size(), seqs.c_str(), 100 * vd, 100 * vc, read);
+    out[to_string(split)] = {{"frames", n},
+                             {"sequences", scene.sequences(split)},
+                             {"valid_depth_share", vd},
+                             {"valid_coordinate_share", vc},
+                             {"frames_read", read}};
   }
   if (std::isfinite(box.lo.x())) {
     std::printf("bounding box   x [%.3f, %.3f]  y [%.3f, %.3f]  z [%.3f, %.3f] m (training frames read)\n", box.lo.x(),
                 box.hi.x(), box.lo.y(), box.hi.y(), box.lo.z(), box.hi.z());
-    out["bounding_box"] = {{"min", {box.lo.x(), box.lo.y(), box.lo.z()}}, {"max", {box.hi.x(), box.hi.y(), box.hi.z()}}};
+    out["bounding_box"] = {{"min", {box.lo.x(), box.lo.y(), box.lo.z()}},
+                           {"max", {box.hi.x(), box.hi.y(), box.hi.z()}}};
   }
   if (!args.get("json").empty()) save_json_file(args.get("json"), out);
   return 0;
 }
 
 int cmd_coords(int argc, char** argv) {
-  Args args("coords", "Write one frame's ground-truth scene coordinate image as .npy (float32 H x W x 3, metres, world frame, NaN where invalid).");
-  args.option("scene", "DIR", "scene folder").option("frame", "ID", "frame, e.g. seq-01/frame-000150").option("out", "FILE", "output .npy file");
+  Args args("coords",
+            "Write one frame's ground-truth scene coordinate image as .npy (float32 H x W x 3, metres, world frame, "
+            "NaN where invalid).");
+  args.option("scene", "DIR", "scene folder")
+      .option("frame", "ID", "frame, e.g. seq-01/frame-000150")
+      .option("out", "FILE", "output .npy file");
   add_scene_options(args);
   if (!args.parse(argc, argv)) return 0;
   for (const char* k : {"scene", "frame", "out"})
@@ -169,7 +181,8 @@ int cmd_coords(int argc, char** argv) {
 }
 
 Command reg_synth("synth", "render a synthetic scene (room | stairs) in the 7-Scenes layout", cmd_synth);
-Command reg_info("scene info", "frames, intrinsics, registration, valid depth and bounding box of a scene", cmd_scene_info);
+Command reg_info("scene info", "frames, intrinsics, registration, valid depth and bounding box of a scene",
+                 cmd_scene_info);
 Command reg_coords("coords", "write a frame's ground-truth scene coordinates as .npy", cmd_coords);
 
 }  // namespace

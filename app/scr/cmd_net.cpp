@@ -26,7 +26,8 @@ void on_sigint(int) { g_interrupted = true; }
 
 int cmd_train(int argc, char** argv) {
   TrainOptions cpu = TrainOptions::preset_options("cpu");
-  Args args("train", "Train the full-frame Coordinate CNN for one scene (Adam, masked Euclidean loss, 2D + 3D augmentation).");
+  Args args("train",
+            "Train the full-frame Coordinate CNN for one scene (Adam, masked Euclidean loss, 2D + 3D augmentation).");
   args.option("scene", "DIR", "scene folder (7-Scenes layout)")
       .option("out", "MODEL_DIR", "model folder: model.json, weights.pt, checkpoint.pt, metrics.jsonl")
       .option("preset", "NAME",
@@ -103,7 +104,8 @@ int cmd_train(int argc, char** argv) {
     return 0;
   }
 
-  if (args.get("scene").empty() || args.get("out").empty()) throw UsageError("--scene DIR and --out MODEL_DIR are required");
+  if (args.get("scene").empty() || args.get("out").empty())
+    throw UsageError("--scene DIR and --out MODEL_DIR are required");
   TrainRequest req;
   req.scene_dir = args.get("scene");
   req.scene = scene_options_from(args);
@@ -153,9 +155,12 @@ int cmd_train(int argc, char** argv) {
         bar->update(ev->step, extra);
         break;
       case TrainEvent::Kind::kValidation:
-        std::fprintf(stderr, "\nstep %lld: validation on %d test frames: median coordinate error %.1f cm, %.1f %% within 5 cm / 5 deg (median %.1f cm, %.2f deg)\n",
+        std::fprintf(stderr,
+                     "\nstep %lld: validation on %d test frames: median coordinate error %.1f cm, %.1f %% within 5 cm "
+                     "/ 5 deg (median %.1f cm, %.2f deg)\n",
                      static_cast<long long>(ev->step), ev->validation.frames, 100 * ev->validation.median_coord_error_m,
-                     100 * ev->validation.within_share, 100 * ev->validation.median_translation_m, ev->validation.median_rotation_deg);
+                     100 * ev->validation.within_share, 100 * ev->validation.median_translation_m,
+                     ev->validation.median_rotation_deg);
         break;
       case TrainEvent::Kind::kCheckpoint:
         log_debug("checkpoint at step ", ev->step, ": ", ev->message);
@@ -167,8 +172,8 @@ int cmd_train(int argc, char** argv) {
         done = true;
         break;
       case TrainEvent::Kind::kStopped:
-        std::printf("\nstopped at step %lld of %lld; checkpoint in %s (continue with --resume)\n", static_cast<long long>(ev->step),
-                    static_cast<long long>(ev->total_steps), req.out_dir.c_str());
+        std::printf("\nstopped at step %lld of %lld; checkpoint in %s (continue with --resume)\n",
+                    static_cast<long long>(ev->step), static_cast<long long>(ev->total_steps), req.out_dir.c_str());
         done = true;
         rc = 130;
         break;
@@ -208,7 +213,8 @@ int cmd_eval(int argc, char** argv) {
   add_solver_options(args);
   add_scene_options(args, false);
   if (!args.parse(argc, argv)) return 0;
-  if (args.get("scene").empty() || args.get("model").empty()) throw UsageError("--scene DIR and --model MODEL_DIR are required");
+  if (args.get("scene").empty() || args.get("model").empty())
+    throw UsageError("--scene DIR and --model MODEL_DIR are required");
   Scene scene = Scene::open(args.get("scene"), scene_options_from(args));
   Model model = Model::load(args.get("model"), args.get("device"), args.get("precision"));
   EvaluationOptions eo;
@@ -240,14 +246,15 @@ int cmd_eval(int argc, char** argv) {
       if (f.pose.success) j["world_from_cam_est"] = rigid_to_json(f.pose.world_from_cam_est);
       save_json_file(base.string() + ".json", j);
     };
-  EvaluationRun run = evaluate_model(scene, model, eo, [&](int done, int) { bar.update(done); }, {}, dump);
+  EvaluationRun run = evaluate_model(
+      scene, model, eo, [&](int done, int) { bar.update(done); }, {}, dump);
   bar.finish();
   if (dump) std::printf("wrote %zu frames' coordinates to %s\n", run.frames.size(), dump_dir.c_str());
   std::printf("%s", format_summary_table({run.summary}).c_str());
   std::printf("\nscene coordinates (Table 4), %lld pixels compared:", static_cast<long long>(run.coordinates.compared));
   for (size_t k = 0; k < run.coordinates.thresholds_m.size(); ++k)
-    std::printf("  within %.0f cm: %.1f %% (mean %.1f cm)", 100 * run.coordinates.thresholds_m[k], 100 * run.coordinates.share_within(k),
-                100 * run.coordinates.mean_error_within_m(k));
+    std::printf("  within %.0f cm: %.1f %% (mean %.1f cm)", 100 * run.coordinates.thresholds_m[k],
+                100 * run.coordinates.share_within(k), 100 * run.coordinates.mean_error_within_m(k));
   std::vector<double> net_ms;
   for (const auto& f : run.frames) net_ms.push_back(f.network_ms);
   std::printf("\nmedian per-frame coordinate error %.1f cm; network %.1f ms per frame, median (%s, %s)\n",
@@ -263,9 +270,10 @@ int cmd_eval(int argc, char** argv) {
     if (f.pose.inliers > f.truth_inliers) ++truth_beaten;
   }
   if (!run.frames.empty())
-    std::printf("ground-truth pose: median %.0f inliers; of the %d solved frames outside the thresholds, %d have an "
-                "estimate with more inliers than the ground truth (there the coordinates, not the search, fail)\n",
-                median(truth_inliers), wrong, truth_beaten);
+    std::printf(
+        "ground-truth pose: median %.0f inliers; of the %d solved frames outside the thresholds, %d have an "
+        "estimate with more inliers than the ground truth (there the coordinates, not the search, fail)\n",
+        median(truth_inliers), wrong, truth_beaten);
   std::vector<FrameEvaluation> poses;
   for (const auto& f : run.frames) poses.push_back(f.pose);
   if (!args.get("out").empty()) {
@@ -299,14 +307,17 @@ int cmd_eval(int argc, char** argv) {
     ErrorHistograms h = error_histograms(poses);
     write_cumulative_plot(dir / "figure3_translation.png", h.translation_m, "translation error (m)", scene.name());
     write_cumulative_plot(dir / "figure3_rotation.png", h.rotation_deg, "rotation error (deg)", scene.name());
-    write_histogram_plot(dir / "figure4_coordinate_error.png", run.coordinate_errors_m, 0.5, 50, "scene coordinate error (m)", scene.name());
+    write_histogram_plot(dir / "figure4_coordinate_error.png", run.coordinate_errors_m, 0.5, 50,
+                         "scene coordinate error (m)", scene.name());
     std::printf("wrote %s/{figure3_translation,figure3_rotation,figure4_coordinate_error}.png\n", dir.c_str());
   }
   return 0;
 }
 
 int cmd_bench_net(int argc, char** argv) {
-  Args args("bench net", "Network timings: full-frame forward at 640x480 vs the patch network on the solver's 1600 patches (Table 3), and training throughput per preset.");
+  Args args("bench net",
+            "Network timings: full-frame forward at 640x480 vs the patch network on the solver's 1600 patches (Table "
+            "3), and training throughput per preset.");
   args.option("device", "NAME", "cpu | cuda | auto", "auto")
       .option("threads", "N", "LibTorch intra-op threads (0 = default)", "0")
       .option("runs", "N", "timed runs per figure (after one warm-up)", "5")
@@ -352,14 +363,19 @@ int cmd_bench_net(int argc, char** argv) {
   }
   std::printf("%-52s %10.1f %10.1f\n", "patch network, 1600 patches of 42x42, fp32", patch.median_ms, patch.p90_ms);
   std::printf("%-52s %10.1fx\n", "full-frame speed-up (fp32)", patch.median_ms / full_fp32_ms);
-  rows.push_back({{"figure", "forward_patch_1600"}, {"device", device}, {"threads", threads}, {"median_ms", patch.median_ms}, {"p90_ms", patch.p90_ms}});
+  rows.push_back({{"figure", "forward_patch_1600"},
+                  {"device", device},
+                  {"threads", threads},
+                  {"median_ms", patch.median_ms},
+                  {"p90_ms", patch.p90_ms}});
   std::printf("\n%-52s %10s %10s\n", "training step (forward+backward+Adam)", "median ms", "images/s");
   for (const char* name : {"cpu", "paper"}) {
     TrainOptions o = TrainOptions::preset_options(name);
     std::vector<NetVariant> step_variants = variants;
     if (o.levels != 7)
       for (const NetVariant& v : variants) step_variants.push_back(NetVariant{v.precision, v.channels_last, o.levels});
-    if (name[0] == 'p' && device != "cuda") step_variants = {variants.front(), variants.back()};  // 50 s a step on two cores
+    if (name[0] == 'p' && device != "cuda")
+      step_variants = {variants.front(), variants.back()};  // 50 s a step on two cores
     for (const NetVariant& v : step_variants) {
       // One network on this command's threads: the preset's replicas are not modelled here (the trainer's
       // log gives the steps/s of a real run).
@@ -380,7 +396,8 @@ int cmd_bench_net(int argc, char** argv) {
                       {"images_per_s", o.batch_size * 1000.0 / t.median_ms}});
     }
   }
-  std::printf("(one network on %d thread(s); a preset's replicas are not modelled: scr train logs its steps/s)\n", threads);
+  std::printf("(one network on %d thread(s); a preset's replicas are not modelled: scr train logs its steps/s)\n",
+              threads);
   if (!args.get("json").empty()) save_json_file(args.get("json"), rows);
   return 0;
 }
@@ -422,7 +439,8 @@ namespace {
 
 Command reg_train("train", "train the full-frame Coordinate CNN for a scene (presets paper | cpu)", cmd_train);
 Command reg_eval("eval", "localise a scene's test split with a model and print the paper's tables", cmd_eval);
-Command reg_bench("bench net", "forward time full-frame vs patch network, training throughput per preset", cmd_bench_net);
+Command reg_bench("bench net", "forward time full-frame vs patch network, training throughput per preset",
+                  cmd_bench_net);
 
 }  // namespace
 }  // namespace scr::cli

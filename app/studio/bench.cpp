@@ -47,11 +47,20 @@ void BenchDriver::before_frame(const ui::FrameTiming& t) {
   // The previous frame belonged to `previous_`: its time goes there.
   if (t.frame_index > 0) {
     switch (previous_) {
-      case Phase::kIdle: idle_.push_back(t.frame_ms); break;
-      case Phase::kOrbit: orbit_.push_back(t.frame_ms); break;
-      case Phase::kTrainIdle: train_idle_.push_back(t.frame_ms); break;
-      case Phase::kTrainOrbit: train_orbit_.push_back(t.frame_ms); break;
-      default: break;
+      case Phase::kIdle:
+        idle_.push_back(t.frame_ms);
+        break;
+      case Phase::kOrbit:
+        orbit_.push_back(t.frame_ms);
+        break;
+      case Phase::kTrainIdle:
+        train_idle_.push_back(t.frame_ms);
+        break;
+      case Phase::kTrainOrbit:
+        train_orbit_.push_back(t.frame_ms);
+        break;
+      default:
+        break;
     }
   }
   ++in_phase_;

@@ -53,21 +53,21 @@ struct StudioOptions {
   // which the augmentation lab starts from, so "Use for training" keeps what they do not change (the
   // sliders' ticks mark the paper's values).
   std::vector<std::string> aug_settings;
-  uint64_t aug_seed = 1;          // --aug-seed
-  int aug_count = 8;              // --aug-count
-  int aug_mode = 0;               // --aug-mode mix|2d|3d
-  bool aug_mask = false;          // --aug-mask
-  fs::path aug_save;              // --aug-save F: press "Save" with F once the lab is shown
-  bool aug_use = false;           // --aug-use: press "Use for training" at start
-  SolverOptions solver;           // --solver KEY=VALUE: the RANSAC player's (and inspector's, live's) options
-  uint64_t solver_seed = 1;       // --solver seed=N
-  ui::CoordinateSource source;    // --oracle NOISE_PX[,OUTLIERS]: ground truth instead of the model
-  int ransac_step = -1;           // --ransac-step N (-1: the first)
-  bool evaluate = false;          // --evaluate: evaluate the test split at once
-  int inspect_row = -1;           // --inspect-row N: sort worst first, open row N
-  fs::path export_figures;        // --export-figures DIR: write Figure 3/4 once evaluated
-  std::string live;               // --live fast|realtime: play the live localisation at once
-  std::string live_sequence;      // --live-sequence NAME (default the first test sequence)
+  uint64_t aug_seed = 1;        // --aug-seed
+  int aug_count = 8;            // --aug-count
+  int aug_mode = 0;             // --aug-mode mix|2d|3d
+  bool aug_mask = false;        // --aug-mask
+  fs::path aug_save;            // --aug-save F: press "Save" with F once the lab is shown
+  bool aug_use = false;         // --aug-use: press "Use for training" at start
+  SolverOptions solver;         // --solver KEY=VALUE: the RANSAC player's (and inspector's, live's) options
+  uint64_t solver_seed = 1;     // --solver seed=N
+  ui::CoordinateSource source;  // --oracle NOISE_PX[,OUTLIERS]: ground truth instead of the model
+  int ransac_step = -1;         // --ransac-step N (-1: the first)
+  bool evaluate = false;        // --evaluate: evaluate the test split at once
+  int inspect_row = -1;         // --inspect-row N: sort worst first, open row N
+  fs::path export_figures;      // --export-figures DIR: write Figure 3/4 once evaluated
+  std::string live;             // --live fast|realtime: play the live localisation at once
+  std::string live_sequence;    // --live-sequence NAME (default the first test sequence)
 };
 
 struct GeometryRequest {

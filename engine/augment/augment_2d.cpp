@@ -18,7 +18,8 @@ Frame augment_2d(const Frame& sample, const Affine2dParams& params, const std::a
   if (!(params.scale > 0.0) || !std::isfinite(params.scale))
     fail("augment 2d", "scale must be positive and finite (got " + std::to_string(params.scale) + ")");
   if (!(subpixel_depth_ratio >= 0.0) || !std::isfinite(subpixel_depth_ratio))
-    fail("augment 2d", "subpixel_depth_ratio must be >= 0 and finite (got " + std::to_string(subpixel_depth_ratio) + ")");
+    fail("augment 2d",
+         "subpixel_depth_ratio must be >= 0 and finite (got " + std::to_string(subpixel_depth_ratio) + ")");
   const int w = sample.width(), h = sample.height();
   // For sub-pixel labels: each valid source pixel's depth in the sample's camera (0 where invalid or not in
   // front), computed once.
@@ -30,7 +31,8 @@ Frame augment_2d(const Frame& sample, const Affine2dParams& params, const std::a
       for (int x = 0; x < w; ++x) {
         const float* q = sample.coords.ptr<float>(y) + 3 * x;
         double z = 0.0;
-        if (sample.mask.ptr<uint8_t>(y)[x] && is_valid_point(q)) z = (cam_from_world * Eigen::Vector3d(q[0], q[1], q[2])).z();
+        if (sample.mask.ptr<uint8_t>(y)[x] && is_valid_point(q))
+          z = (cam_from_world * Eigen::Vector3d(q[0], q[1], q[2])).z();
         depth.at<double>(y, x) = z > 0.0 ? z : 0.0;
       }
   }

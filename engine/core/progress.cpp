@@ -66,8 +66,8 @@ void ProgressBar::draw(int64_t done, const std::string& extra, bool final_line) 
   bar += std::string(kWidth - filled, '.');
   std::fprintf(stderr, "%s%s [%s] %lld/%lld  %.1f it/s  %s %s  %s%s", tty_ ? "\r\033[K" : "", label_.c_str(),
                bar.c_str(), static_cast<long long>(done), static_cast<long long>(total_), rate,
-               done >= total_ ? "took" : "ETA", format_duration(done >= total_ ? t : eta).c_str(),
-               extra.c_str(), final_line ? "\n" : "");
+               done >= total_ ? "took" : "ETA", format_duration(done >= total_ ? t : eta).c_str(), extra.c_str(),
+               final_line ? "\n" : "");
   std::fflush(stderr);
 }
 

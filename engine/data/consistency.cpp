@@ -28,7 +28,8 @@ CrossFrameStats cross_frame_consistency(const Frame& a, const Frame& b) {
       const cv::Vec3f& cb = b.coords.at<cv::Vec3f>(iv, iu);
       dist.push_back((p_world - Eigen::Vector3d(cb[0], cb[1], cb[2])).norm());
       // Bilinear grey of B.
-      int x0 = std::min(static_cast<int>(px.x()), b.width() - 2), y0 = std::min(static_cast<int>(px.y()), b.height() - 2);
+      int x0 = std::min(static_cast<int>(px.x()), b.width() - 2),
+          y0 = std::min(static_cast<int>(px.y()), b.height() - 2);
       double fx = px.x() - x0, fy = px.y() - y0;
       double g = (1 - fx) * (1 - fy) * grey_b.at<uint8_t>(y0, x0) + fx * (1 - fy) * grey_b.at<uint8_t>(y0, x0 + 1) +
                  (1 - fx) * fy * grey_b.at<uint8_t>(y0 + 1, x0) + fx * fy * grey_b.at<uint8_t>(y0 + 1, x0 + 1);

@@ -8,9 +8,9 @@
 namespace scr {
 
 struct CrossFrameStats {
-  int pixels = 0;                // valid pixels of A that project inside B onto a valid pixel of B
-  double median_3d_m = 0;        // median |p_world(A) - p_world(B at the projection)|, metres
-  double mean_abs_grey = 0;      // mean |grey(A) - grey(B at the projection, bilinear)|, grey levels 0..255
+  int pixels = 0;            // valid pixels of A that project inside B onto a valid pixel of B
+  double median_3d_m = 0;    // median |p_world(A) - p_world(B at the projection)|, metres
+  double mean_abs_grey = 0;  // mean |grey(A) - grey(B at the projection, bilinear)|, grey levels 0..255
 };
 
 // Projects every valid pixel of `a` into `b` (b.camera, b.world_from_cam); pixels behind B or outside it are

@@ -32,7 +32,8 @@ std::optional<cv::Mat> CoordinateCache::get(const fs::path& relative, const std:
   uint32_t version = 0, key_len = 0, w = 0, h = 0;
   if (bytes.size() < 4 || std::memcmp(bytes.data(), kMagic, 4) != 0) return std::nullopt;
   off = 4;
-  if (!read_u32(version) || version != kVersion || !read_u32(key_len) || off + key_len > bytes.size()) return std::nullopt;
+  if (!read_u32(version) || version != kVersion || !read_u32(key_len) || off + key_len > bytes.size())
+    return std::nullopt;
   if (std::string(bytes.begin() + off, bytes.begin() + off + key_len) != key) return std::nullopt;
   off += key_len;
   if (!read_u32(w) || !read_u32(h)) return std::nullopt;

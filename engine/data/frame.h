@@ -25,9 +25,9 @@ struct FrameId {
 
 struct Frame {
   FrameId id;
-  cv::Mat color;   // CV_8UC3, RGB
-  cv::Mat coords;  // CV_32FC3, p_world in metres per colour pixel; NaN where invalid
-  cv::Mat mask;    // CV_8UC1, 255 where coords is valid, 0 elsewhere
+  cv::Mat color;          // CV_8UC3, RGB
+  cv::Mat coords;         // CV_32FC3, p_world in metres per colour pixel; NaN where invalid
+  cv::Mat mask;           // CV_8UC1, 255 where coords is valid, 0 elsewhere
   PinholeCamera camera;   // the colour camera at this image's resolution
   Rigid3 world_from_cam;  // the colour camera's pose
 

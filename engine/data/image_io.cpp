@@ -105,7 +105,8 @@ std::vector<uint8_t> encode_png(const cv::Mat& image, int compression_level) {
   }
   uLongf compressed_size = compressBound(static_cast<uLong>(raw.size()));
   std::vector<uint8_t> compressed(compressed_size);
-  if (compress2(compressed.data(), &compressed_size, raw.data(), static_cast<uLong>(raw.size()), compression_level) != Z_OK)
+  if (compress2(compressed.data(), &compressed_size, raw.data(), static_cast<uLong>(raw.size()), compression_level) !=
+      Z_OK)
     throw Error("encode_png: zlib compression failed");
 
   std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -114,9 +115,9 @@ std::vector<uint8_t> encode_png(const cv::Mat& image, int compression_level) {
   put_u32(ihdr, static_cast<uint32_t>(image.rows));
   ihdr.push_back(static_cast<uint8_t>(8 * bytes_per_sample));
   ihdr.push_back(channels == 1 ? 0 : channels == 3 ? 2 : 6);  // grey, RGB, RGBA
-  ihdr.push_back(0);  // deflate
-  ihdr.push_back(0);  // adaptive filtering
-  ihdr.push_back(0);  // no interlace
+  ihdr.push_back(0);                                          // deflate
+  ihdr.push_back(0);                                          // adaptive filtering
+  ihdr.push_back(0);                                          // no interlace
   put_chunk(out, "IHDR", ihdr.data(), ihdr.size());
   put_chunk(out, "IDAT", compressed.data(), compressed_size);
   put_chunk(out, "IEND", nullptr, 0);

@@ -37,7 +37,8 @@ cv::Mat read_npy(const fs::path& path) {
   if (bytes[6] != 1 || 10 + header_len > bytes.size()) fail(path.string(), "unsupported or truncated .npy header");
   std::string header(bytes.begin() + 10, bytes.begin() + 10 + header_len);
   if (header.find("'<f4'") == std::string::npos) fail(path.string(), "only float32 (<f4) .npy files are supported");
-  if (header.find("'fortran_order': False") == std::string::npos) fail(path.string(), "Fortran-order .npy not supported");
+  if (header.find("'fortran_order': False") == std::string::npos)
+    fail(path.string(), "Fortran-order .npy not supported");
   std::smatch m;
   if (!std::regex_search(header, m, std::regex(R"(\((\d+),\s*(\d+)(?:,\s*(\d+))?,?\s*\))")))
     fail(path.string(), "cannot parse .npy shape");
@@ -46,7 +47,8 @@ cv::Mat read_npy(const fs::path& path) {
   int channels = m[3].matched ? std::stoi(m[3]) : 1;
   if (channels < 1 || channels > 4) fail(path.string(), "unsupported channel count " + std::to_string(channels));
   size_t data_bytes = static_cast<size_t>(rows) * cols * channels * sizeof(float);
-  if (10 + header_len + data_bytes != bytes.size()) fail(path.string(), "size does not match the .npy shape (truncated?)");
+  if (10 + header_len + data_bytes != bytes.size())
+    fail(path.string(), "size does not match the .npy shape (truncated?)");
   cv::Mat image(rows, cols, CV_32FC(channels));
   std::memcpy(image.data, bytes.data() + 10 + header_len, data_bytes);
   return image;

@@ -84,8 +84,8 @@ CoordinateImage compute_scene_coordinates(const cv::Mat& depth, const Rigid3& wo
   const float nan = std::numeric_limits<float>::quiet_NaN();
   auto write = [&](int u, int v, const Eigen::Vector3d& p_cam) {
     const Eigen::Vector3d p_world = wr * p_cam + wt;
-    out.coords.at<cv::Vec3f>(v, u) = cv::Vec3f(static_cast<float>(p_world.x()), static_cast<float>(p_world.y()),
-                                               static_cast<float>(p_world.z()));
+    out.coords.at<cv::Vec3f>(v, u) =
+        cv::Vec3f(static_cast<float>(p_world.x()), static_cast<float>(p_world.y()), static_cast<float>(p_world.z()));
     out.mask.at<uint8_t>(v, u) = 255;
   };
   auto invalid = [&](int u, int v) {

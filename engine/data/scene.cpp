@@ -27,7 +27,8 @@ PinholeCamera parse_intrinsics_file(const fs::path& path, PinholeCamera base) {
   std::istringstream in(read_file_text(path));
   double fx, fy, cx, cy;
   if (!(in >> fx >> fy >> cx >> cy)) fail(path.string(), "expected four numbers: fx fy cx cy (pixels)");
-  if (!(fx > 0 && fy > 0 && std::isfinite(cx) && std::isfinite(cy))) fail(path.string(), "focal lengths must be positive");
+  if (!(fx > 0 && fy > 0 && std::isfinite(cx) && std::isfinite(cy)))
+    fail(path.string(), "focal lengths must be positive");
   base.fx = fx;
   base.fy = fy;
   base.cx = cx;
@@ -93,7 +94,8 @@ Scene Scene::open(const fs::path& dir, const SceneOptions& options) {
       }
     }
     std::sort(frames.begin(), frames.end());
-    if (frames.empty()) fail(split_path.string(), "split has no frames (no frame-NNNNNN.color.png/.jpg in its sequences)");
+    if (frames.empty())
+      fail(split_path.string(), "split has no frames (no frame-NNNNNN.color.png/.jpg in its sequences)");
   };
   list_split("TrainSplit.txt", s.train_seqs_, s.train_);
   list_split("TestSplit.txt", s.test_seqs_, s.test_);
@@ -169,8 +171,9 @@ Frame Scene::load(const FrameId& id) const {
   f.camera = out;
 
   std::string key;
-  fs::path rel = fs::path(std::to_string(out.width) + "x" + std::to_string(out.height) + "-" +
-                          to_string(config_.registration)) / id.sequence / (id.stem() + ".bin");
+  fs::path rel =
+      fs::path(std::to_string(out.width) + "x" + std::to_string(out.height) + "-" + to_string(config_.registration)) /
+      id.sequence / (id.stem() + ".bin");
   if (cache_.enabled()) {
     key = cache_key(id, out);
     if (auto hit = cache_.get(rel, key); hit && hit->cols == out.width && hit->rows == out.height) {

@@ -46,7 +46,9 @@ class Scene {
   // The same at the output resolution.
   PinholeCamera camera() const;
   const std::vector<FrameId>& frames(Split split) const { return split == Split::kTrain ? train_ : test_; }
-  const std::vector<std::string>& sequences(Split split) const { return split == Split::kTrain ? train_seqs_ : test_seqs_; }
+  const std::vector<std::string>& sequences(Split split) const {
+    return split == Split::kTrain ? train_seqs_ : test_seqs_;
+  }
   // Where a frame's files are (they may not exist).
   struct FramePaths {
     fs::path color, depth, pose, intrinsics;

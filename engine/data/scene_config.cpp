@@ -88,7 +88,7 @@ Json SceneConfig::to_json() const {
 SceneConfig SceneConfig::from_json(const Json& j, const std::string& where) {
   SceneConfig c;
   if (!j.is_object()) fail(where, "scene config must be a JSON object");
-  static const char* const kKeys[] = {"registration", "color", "depth", "color_from_depth",
+  static const char* const kKeys[] = {"registration", "color",           "depth",      "color_from_depth",
                                       "depth_unit_m", "color_extension", "description"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool known = false;

@@ -44,9 +44,9 @@ struct SceneConfig {
   PinholeCamera color = PinholeCamera::seven_scenes_color();  // colour camera (image size included)
   PinholeCamera depth = PinholeCamera::seven_scenes_depth();  // depth camera (in kNone: the frame's camera)
   Rigid3 color_from_depth = kinect_color_from_depth();        // used in kCalibrated only
-  double depth_unit_m = 0.001;  // metres per depth PNG unit (7-Scenes: millimetres)
-  std::string color_extension;  // ".color.png" or ".color.jpg"; empty = detect per scene
-  std::string description;      // free text (the synthetic renderer records its preset and seed)
+  double depth_unit_m = 0.001;                                // metres per depth PNG unit (7-Scenes: millimetres)
+  std::string color_extension;                                // ".color.png" or ".color.jpg"; empty = detect per scene
+  std::string description;  // free text (the synthetic renderer records its preset and seed)
 
   void check() const;  // throws scr::Error naming the bad field
   Json to_json() const;

@@ -55,8 +55,9 @@ Rigid3 parse_pose_text(const std::string& text, const std::string& name, const P
   double err = orthonormality_error(r);
   if (err > options.max_orthonormality_error || r.determinant() <= 0) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "rotation is not a rotation (max |singular value - 1| = %.3g, det = %.3g; accepted: %.3g)",
-                  err, r.determinant(), options.max_orthonormality_error);
+    std::snprintf(buf, sizeof buf,
+                  "rotation is not a rotation (max |singular value - 1| = %.3g, det = %.3g; accepted: %.3g)", err,
+                  r.determinant(), options.max_orthonormality_error);
     fail(name, buf);
   }
   return Rigid3(nearest_rotation(r), m.topRightCorner<3, 1>());

@@ -53,20 +53,26 @@ inline cv::Vec3f palette(uint32_t h) {
   float f = hue - std::floor(hue);
   float p = val * (1 - sat), q = val * (1 - sat * f), t = val * (1 - sat * (1 - f));
   switch (i) {
-    case 0: return {val, t, p};
-    case 1: return {q, val, p};
-    case 2: return {p, val, t};
-    case 3: return {p, q, val};
-    case 4: return {t, p, val};
-    default: return {val, p, q};
+    case 0:
+      return {val, t, p};
+    case 1:
+      return {q, val, p};
+    case 2:
+      return {p, val, t};
+    case 3:
+      return {p, q, val};
+    case 4:
+      return {t, p, val};
+    default:
+      return {val, p, q};
   }
 }
 
 struct Material {
   uint32_t seed = 1;
-  float cell_m = 0.35f;   // size of the coloured tiles
-  float detail = 0.25f;   // strength of the fine noise
-  float vivid = 1.0f;     // 1: tile colours from the palette; 0: plain base colour with noise only
+  float cell_m = 0.35f;  // size of the coloured tiles
+  float detail = 0.25f;  // strength of the fine noise
+  float vivid = 1.0f;    // 1: tile colours from the palette; 0: plain base colour with noise only
   cv::Vec3f base{0.7f, 0.7f, 0.7f};
 };
 
@@ -102,8 +108,8 @@ struct Box {
 
 struct Hit {
   float t = kInf;
-  int axis = 0;        // axis of the face's normal
-  float sign = 1;      // normal = sign * e_axis
+  int axis = 0;    // axis of the face's normal
+  float sign = 1;  // normal = sign * e_axis
   const Box* box = nullptr;
 };
 
@@ -170,8 +176,8 @@ struct Wiggle {
 struct SynthWorld::Impl {
   std::string preset;
   uint64_t seed = 1;
-  Box room;                 // the enclosing box, seen from inside
-  std::vector<Box> boxes;   // solid objects
+  Box room;                // the enclosing box, seen from inside
+  std::vector<Box> boxes;  // solid objects
   std::vector<Material> materials;
   // Openings in the enclosing box's walls (rays leave the scene there: no return).
   struct Window {
@@ -225,15 +231,16 @@ SynthWorld SynthWorld::make(const std::string& preset, uint64_t seed) {
     // World frame: z up, metres. A 6 x 4.5 x 2.6 m room with a window (an opening to nowhere) in the +x wall.
     int walls = w->add_material(rng, 0.42f, 0.25f, 1.0f);
     w->room = {Eigen::Vector3f(-3.0f, -2.25f, 0.0f), Eigen::Vector3f(3.0f, 2.25f, 2.6f), walls, false};
-    w->windows.push_back({0, 3.0f, Eigen::Vector2f(jitter(-0.8f, 0.2f), 0.9f), Eigen::Vector2f(jitter(0.8f, 0.2f), 2.0f)});
+    w->windows.push_back(
+        {0, 3.0f, Eigen::Vector2f(jitter(-0.8f, 0.2f), 0.9f), Eigen::Vector2f(jitter(0.8f, 0.2f), 2.0f)});
     auto object = [&](Eigen::Vector3f lo, Eigen::Vector3f hi, float cell) {
       w->boxes.push_back({lo, hi, w->add_material(rng, cell, 0.3f, 1.0f), false});
     };
-    object({-2.9f, jitter(-1.0f, 0.2f), 0.0f}, {-1.8f, jitter(1.0f, 0.2f), jitter(0.75f, 0.05f)}, 0.2f);   // table
-    object({jitter(1.0f, 0.2f), 1.8f, 0.0f}, {2.3f, 2.25f, jitter(1.9f, 0.1f)}, 0.25f);                    // cabinet
-    object({-0.6f, -2.25f, 0.0f}, {jitter(0.3f, 0.1f), -1.75f, jitter(0.6f, 0.1f)}, 0.15f);                // crate
-    object({2.2f, -2.2f, 0.0f}, {2.95f, jitter(-1.4f, 0.1f), jitter(1.0f, 0.1f)}, 0.18f);                  // shelf
-    object({-2.95f, 1.3f, 0.9f}, {-2.7f, 2.1f, 1.6f}, 0.12f);                                              // picture
+    object({-2.9f, jitter(-1.0f, 0.2f), 0.0f}, {-1.8f, jitter(1.0f, 0.2f), jitter(0.75f, 0.05f)}, 0.2f);  // table
+    object({jitter(1.0f, 0.2f), 1.8f, 0.0f}, {2.3f, 2.25f, jitter(1.9f, 0.1f)}, 0.25f);                   // cabinet
+    object({-0.6f, -2.25f, 0.0f}, {jitter(0.3f, 0.1f), -1.75f, jitter(0.6f, 0.1f)}, 0.15f);               // crate
+    object({2.2f, -2.2f, 0.0f}, {2.95f, jitter(-1.4f, 0.1f), jitter(1.0f, 0.1f)}, 0.18f);                 // shelf
+    object({-2.95f, 1.3f, 0.9f}, {-2.7f, 2.1f, 1.6f}, 0.12f);                                             // picture
     w->light = Eigen::Vector3f(jitter(0.0f, 0.5f), jitter(0.0f, 0.5f), 2.45f);
     w->cam_centre = Eigen::Vector3d(0.1, 0.0, 1.45);
     w->cam_extent = Eigen::Vector3d(1.2, 0.9, 0.3);
@@ -245,10 +252,12 @@ SynthWorld SynthWorld::make(const std::string& preset, uint64_t seed) {
     const float run = 0.3f, rise = 0.18f;
     const int n = 9;
     for (int i = 0; i < n; ++i)
-      w->boxes.push_back({Eigen::Vector3f(i * run, -1.2f, 0.0f), Eigen::Vector3f((i + 1) * run, 1.2f, (i + 1) * rise), step, true});
+      w->boxes.push_back(
+          {Eigen::Vector3f(i * run, -1.2f, 0.0f), Eigen::Vector3f((i + 1) * run, 1.2f, (i + 1) * rise), step, true});
     int landing = w->add_material(rng, 0.4f, 0.25f, 1.0f);
     w->boxes.push_back({Eigen::Vector3f(n * run, -1.2f, 0.0f), Eigen::Vector3f(5.2f, 1.2f, n * rise), landing, false});
-    w->boxes.push_back({Eigen::Vector3f(-3.0f, -1.2f, 0.0f), Eigen::Vector3f(-2.6f, -0.3f, 1.0f), w->add_material(rng, 0.2f, 0.3f, 1.0f), false});
+    w->boxes.push_back({Eigen::Vector3f(-3.0f, -1.2f, 0.0f), Eigen::Vector3f(-2.6f, -0.3f, 1.0f),
+                        w->add_material(rng, 0.2f, 0.3f, 1.0f), false});
     w->light = Eigen::Vector3f(-0.3f, 0.2f, 1.0f).normalized();
     w->directional_light = true;
     w->cam_centre = Eigen::Vector3d(1.0, 0.0, 0.0);  // height follows the steps, see camera_path
@@ -275,7 +284,8 @@ SynthView SynthWorld::render(const PinholeCamera& camera, const Rigid3& world_fr
     float* zrow = view.depth_m.ptr<float>(v);
     for (int u = 0; u < camera.width; ++u) {
       // Unnormalised ray with z = 1 in the camera: the hit parameter t is the depth along the optical axis.
-      Eigen::Vector3f d_cam(static_cast<float>((u - camera.cx) / camera.fx), static_cast<float>((v - camera.cy) / camera.fy), 1.0f);
+      Eigen::Vector3f d_cam(static_cast<float>((u - camera.cx) / camera.fx),
+                            static_cast<float>((v - camera.cy) / camera.fy), 1.0f);
       Eigen::Vector3f d = r * d_cam;
       Eigen::Vector3f inv_d(1.0f / d.x(), 1.0f / d.y(), 1.0f / d.z());
       Hit hit;
@@ -310,7 +320,8 @@ SynthView SynthWorld::render(const PinholeCamera& camera, const Rigid3& world_fr
         shade = 0.35f + 0.75f * lambert / (1.0f + 0.05f * dist2);
       }
       cv::Vec3f c = alb * shade * 255.0f;
-      crow[u] = cv::Vec3b(cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]), cv::saturate_cast<uint8_t>(c[2]));
+      crow[u] = cv::Vec3b(cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
+                          cv::saturate_cast<uint8_t>(c[2]));
       float z = hit.t;
       zrow[u] = z;
       drow[u] = z > max_range_m ? 65535 : static_cast<uint16_t>(std::min(65534.0f, std::round(z * 1000.0f)));

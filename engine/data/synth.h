@@ -23,13 +23,13 @@ struct SynthOptions {
   uint64_t seed = 1;            // geometry jitter, textures and camera paths all follow from it
   int width = 640;              // image size; intrinsics are 7-Scenes' colour camera scaled to it
   int height = 480;
-  int train_sequences = 3;      // sequences seq-01 .. in TrainSplit.txt
-  int train_frames = 200;       // frames per training sequence
-  int test_sequences = 2;       // the following sequences, in TestSplit.txt (new paths, not copies)
-  int test_frames = 100;        // frames per test sequence
-  double max_range_m = 5.0;     // Kinect-like range: farther surfaces (and the void) give depth 65535
-  int threads = 0;              // 0 = all hardware threads
-  int png_level = 1;            // zlib level for the PNGs (1: fast, larger files)
+  int train_sequences = 3;   // sequences seq-01 .. in TrainSplit.txt
+  int train_frames = 200;    // frames per training sequence
+  int test_sequences = 2;    // the following sequences, in TestSplit.txt (new paths, not copies)
+  int test_frames = 100;     // frames per test sequence
+  double max_range_m = 5.0;  // Kinect-like range: farther surfaces (and the void) give depth 65535
+  int threads = 0;           // 0 = all hardware threads
+  int png_level = 1;         // zlib level for the PNGs (1: fast, larger files)
 
   void check() const;
 };

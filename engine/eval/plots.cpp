@@ -27,18 +27,21 @@ Axes make_axes(int width, int height, const std::string& x_label, const std::str
     cv::line(a.img, {a.area.x, y}, {a.area.x + a.area.width, y}, grey, 1);
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.3g", x_max * i / 5);
-    cv::putText(a.img, buf, {x - 12, a.area.y + a.area.height + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1, cv::LINE_AA);
+    cv::putText(a.img, buf, {x - 12, a.area.y + a.area.height + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1,
+                cv::LINE_AA);
     std::snprintf(buf, sizeof buf, "%.3g", y_max * i / 5);
     cv::putText(a.img, buf, {8, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1, cv::LINE_AA);
   }
-  cv::putText(a.img, x_label, {a.area.x + a.area.width / 2 - 80, height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
+  cv::putText(a.img, x_label, {a.area.x + a.area.width / 2 - 80, height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1,
+              cv::LINE_AA);
   cv::putText(a.img, y_label + "   " + title, {a.area.x, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
   return a;
 }
 
 }  // namespace
 
-cv::Mat plot_cumulative(const CumulativeHistogram& h, const std::string& x_label, const std::string& title, int width, int height) {
+cv::Mat plot_cumulative(const CumulativeHistogram& h, const std::string& x_label, const std::string& title, int width,
+                        int height) {
   double x_max = h.edges.empty() ? 1.0 : h.edges.back();
   Axes a = make_axes(width, height, x_label, "share of frames", title, x_max, 1.0);
   std::vector<cv::Point> pts{{a.area.x, a.area.y + a.area.height}};
@@ -65,12 +68,14 @@ cv::Mat plot_histogram(const std::vector<double>& values, double max_value, int 
   for (int b = 0; b < bins; ++b) {
     int x0 = a.area.x + a.area.width * b / bins, x1 = a.area.x + a.area.width * (b + 1) / bins - 1;
     int y = a.area.y + a.area.height - static_cast<int>(a.area.height * count[b] / y_max);
-    cv::rectangle(a.img, cv::Point(x0, y), cv::Point(x1, a.area.y + a.area.height), cv::Scalar(40, 90, 200), cv::FILLED);
+    cv::rectangle(a.img, cv::Point(x0, y), cv::Point(x1, a.area.y + a.area.height), cv::Scalar(40, 90, 200),
+                  cv::FILLED);
   }
   return a.img;
 }
 
-void write_cumulative_plot(const fs::path& path, const CumulativeHistogram& h, const std::string& x_label, const std::string& title) {
+void write_cumulative_plot(const fs::path& path, const CumulativeHistogram& h, const std::string& x_label,
+                           const std::string& title) {
   write_png(path, plot_cumulative(h, x_label, title));
 }
 

@@ -19,7 +19,8 @@ cv::Mat plot_cumulative(const CumulativeHistogram& h, const std::string& x_label
 cv::Mat plot_histogram(const std::vector<double>& values, double max_value, int bins, const std::string& x_label,
                        const std::string& title, int width = 640, int height = 400);
 
-void write_cumulative_plot(const fs::path& path, const CumulativeHistogram& h, const std::string& x_label, const std::string& title);
+void write_cumulative_plot(const fs::path& path, const CumulativeHistogram& h, const std::string& x_label,
+                           const std::string& title);
 void write_histogram_plot(const fs::path& path, const std::vector<double>& values, double max_value, int bins,
                           const std::string& x_label, const std::string& title);
 

@@ -31,9 +31,7 @@ struct PinholeCamera {
     return {fx * p_cam.x() / p_cam.z() + cx, fy * p_cam.y() / p_cam.z() + cy};
   }
   // Pixel (u, v) at depth z (metres along the optical axis) -> p_cam.
-  Eigen::Vector3d backproject(double u, double v, double z) const {
-    return {(u - cx) / fx * z, (v - cy) / fy * z, z};
-  }
+  Eigen::Vector3d backproject(double u, double v, double z) const { return {(u - cx) / fx * z, (v - cy) / fy * z, z}; }
   bool contains(double u, double v) const { return u >= -0.5 && v >= -0.5 && u < width - 0.5 && v < height - 0.5; }
 
   // The same camera for an image resampled to new_width x new_height covering the same field of view:

@@ -112,7 +112,8 @@ int64_t patch_net_parameters() { return net::parameter_count(*net::PatchNet()); 
 
 int torch_threads(int set_threads) {
   // 0: all hardware threads (LibTorch's own default can be 1 on small machines).
-  torch::set_num_threads(set_threads > 0 ? set_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  torch::set_num_threads(set_threads > 0 ? set_threads
+                                         : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
   net::configure_cpu_runtime();  // denormal flushing on the new pool's threads too
   return torch::get_num_threads();
 }

@@ -104,7 +104,6 @@ torch::Tensor CoordNetImpl::forward(const torch::Tensor& x) {
   return coord_pred_->forward(y.to(torch::kFloat32));
 }
 
-
 AutocastScope::AutocastScope(const torch::Device& device, bool enabled) : enabled_(enabled), cuda_(device.is_cuda()) {
   if (!enabled_) return;
   was_enabled_ = compat::autocast_enabled(cuda_);
@@ -144,11 +143,14 @@ PatchNetImpl::PatchNetImpl() {
     if (b < 3) f->push_back(torch::nn::MaxPool2d(torch::nn::MaxPool2dOptions(2)));  // 42 -> 21 -> 10 -> 5
   }
   features_ = register_module("features", f);
-  head_ = register_module("head", torch::nn::Sequential(torch::nn::Flatten(), torch::nn::Linear(512 * 5 * 5, 4096), torch::nn::ELU(),
-                                                         torch::nn::Linear(4096, 4096), torch::nn::ELU(), torch::nn::Linear(4096, 3)));
+  head_ = register_module(
+      "head", torch::nn::Sequential(torch::nn::Flatten(), torch::nn::Linear(512 * 5 * 5, 4096), torch::nn::ELU(),
+                                    torch::nn::Linear(4096, 4096), torch::nn::ELU(), torch::nn::Linear(4096, 3)));
 }
 
-torch::Tensor PatchNetImpl::forward(const torch::Tensor& patches) { return head_->forward(features_->forward(patches)); }
+torch::Tensor PatchNetImpl::forward(const torch::Tensor& patches) {
+  return head_->forward(features_->forward(patches));
+}
 
 torch::Tensor pixel_distances(const torch::Tensor& pred, const torch::Tensor& target) {
   // sqrt with a small epsilon: the gradient of ||.|| at 0 is undefined.

@@ -59,7 +59,8 @@ std::string resolve_device(const std::string& name) {
   if (name == "auto") return cuda_available() ? "cuda" : "cpu";
   if (name == "cpu") return "cpu";
   if (name == "cuda") {
-    if (!cuda_available()) throw Error("--device cuda: no CUDA device is usable (this LibTorch build or machine has none)");
+    if (!cuda_available())
+      throw Error("--device cuda: no CUDA device is usable (this LibTorch build or machine has none)");
     return "cuda";
   }
   throw Error("device '" + name + "': expected cpu, cuda or auto");
@@ -125,7 +126,8 @@ torch::Tensor colors_to_tensor(const std::vector<cv::Mat>& colors, bool pinned) 
       const uint8_t* row = colors[i].ptr<uint8_t>(v);
       for (int u = 0; u < w; ++u)
         for (int c = 0; c < 3; ++c)
-          out[c * plane + static_cast<int64_t>(v) * w + u] = (static_cast<float>(row[3 * u + c]) / 255.0f - 0.5f) / 0.25f;
+          out[c * plane + static_cast<int64_t>(v) * w + u] =
+              (static_cast<float>(row[3 * u + c]) / 255.0f - 0.5f) / 0.25f;
     }
   }
   return t;
@@ -142,7 +144,8 @@ void coords_to_tensor(const std::vector<cv::Mat>& coords, const Eigen::Vector3d&
   const int64_t plane = static_cast<int64_t>(h) * w;
   target = host_tensor({static_cast<int64_t>(coords.size()), 3, h, w}, pinned);
   mask = host_tensor({static_cast<int64_t>(coords.size()), 1, h, w}, pinned);
-  const float cx = static_cast<float>(centre.x()), cy = static_cast<float>(centre.y()), cz = static_cast<float>(centre.z());
+  const float cx = static_cast<float>(centre.x()), cy = static_cast<float>(centre.y()),
+              cz = static_cast<float>(centre.z());
   float* t = target.data_ptr<float>();
   float* m = mask.data_ptr<float>();
   for (size_t i = 0; i < coords.size(); ++i, t += 3 * plane, m += plane) {

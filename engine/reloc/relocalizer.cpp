@@ -66,7 +66,8 @@ EvaluationRun evaluate_model(const Scene& scene, const Model& model, const Evalu
     if (!f) continue;
     // The solver sees the original image's camera; the colour at input size is what the network sees.
     PinholeCamera full = scene.full_camera(ids[i]);
-    LocalizeResult r = localize_image(model, f->color, full, options.solver, options.grid, options.seed, frame_key(ids[i]));
+    LocalizeResult r =
+        localize_image(model, f->color, full, options.solver, options.grid, options.seed, frame_key(ids[i]));
     EvaluatedFrame e;
     e.pose = evaluate_frame(ids[i].name(), r.solver.success, r.solver.world_from_cam, f->world_from_cam,
                             r.solver.inlier_count, r.solver.timings.total_ms + r.network_ms, options.thresholds);

@@ -17,11 +17,11 @@
 namespace scr {
 
 struct LocalizeResult {
-  cv::Mat coords;            // predicted scene coordinates (CV_32FC3) at the model's input resolution
+  cv::Mat coords;  // predicted scene coordinates (CV_32FC3) at the model's input resolution
   PinholeCamera coords_camera;
   std::vector<Correspondence> correspondences;  // the grid the solver saw (pixels in original-image units)
-  SolverResult solver;       // pose (world_from_cam, cam_from_world), inliers, status, timings
-  double network_ms = 0;     // forward pass (with resizing)
+  SolverResult solver;                          // pose (world_from_cam, cam_from_world), inliers, status, timings
+  double network_ms = 0;                        // forward pass (with resizing)
 };
 
 // The model as the pipeline's coordinate source (eval/frame_pipeline.h).
@@ -36,35 +36,35 @@ LocalizeResult localize_image(const Model& model, const cv::Mat& color, const Pi
                               const SolverOptions& solver, const GridOptions& grid, uint64_t seed, uint64_t key);
 
 struct EvaluationOptions {
-  SolverOptions solver;              // the paper's K, tau, R, P, Q
-  GridOptions grid;                  // N = 40 x 40
-  PoseThresholds thresholds;         // 5 cm, 5 degrees
+  SolverOptions solver;                                        // the paper's K, tau, R, P, Q
+  GridOptions grid;                                            // N = 40 x 40
+  PoseThresholds thresholds;                                   // 5 cm, 5 degrees
   std::vector<double> coordinate_thresholds_m = {0.05, 0.10};  // Table 4 distances
-  int max_frames = 0;                // 0 = every test frame; else this many, evenly spaced
-  uint64_t seed = 1;                 // base seed; a frame's solver seed is frame_seeds(seed, frame_key(id))
-  bool keep_coords = false;          // keep each frame's predicted and ground-truth coordinates in the result
+  int max_frames = 0;                                          // 0 = every test frame; else this many, evenly spaced
+  uint64_t seed = 1;         // base seed; a frame's solver seed is frame_seeds(seed, frame_key(id))
+  bool keep_coords = false;  // keep each frame's predicted and ground-truth coordinates in the result
   void check() const;
 };
 
 struct EvaluatedFrame {
   FrameEvaluation pose;
-  double coord_median_error_m = 0;   // median over pixels with valid ground truth and prediction
+  double coord_median_error_m = 0;  // median over pixels with valid ground truth and prediction
   // Inliers (within tau) of the ground-truth pose among the solver's correspondences. When an estimate
   // outside the thresholds has more (pose.inliers), the coordinates favour that pose over the true one and
   // no RANSAC search would have found the true one.
   int truth_inliers = 0;
   double network_ms = 0;
-  cv::Mat predicted;                 // only with keep_coords
-  cv::Mat truth;                     // only with keep_coords: the ground truth at the same size
-  PinholeCamera coords_camera;       // the intrinsics of those images
+  cv::Mat predicted;            // only with keep_coords
+  cv::Mat truth;                // only with keep_coords: the ground truth at the same size
+  PinholeCamera coords_camera;  // the intrinsics of those images
 };
 
 struct EvaluationRun {
   std::vector<EvaluatedFrame> frames;
   PoseSummary summary;
-  CoordinateAccuracy coordinates;    // pooled over frames (Table 4)
+  CoordinateAccuracy coordinates;           // pooled over frames (Table 4)
   std::vector<double> coordinate_errors_m;  // a subsample of per-pixel errors, for the Figure 4 histogram
-  double median_coord_error_m = 0;   // median of the per-frame medians
+  double median_coord_error_m = 0;          // median of the per-frame medians
 };
 
 // Called once per evaluated frame with its result and its predicted and ground-truth coordinate images

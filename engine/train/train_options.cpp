@@ -41,7 +41,7 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     o.augmentation.scale_min = 0.8;
     o.augmentation.scale_max = 1.25;
     o.augmentation.angle_max_deg = 20.0;
-    o.augmentation.translation_max_m = 0.6;  // the nearest training view of a test view: a median 0.5 m away
+    o.augmentation.translation_max_m = 0.6;      // the nearest training view of a test view: a median 0.5 m away
     o.augmentation.subpixel_depth_ratio = 0.05;  // 2D labels on the sampled ray (docs/training.md item 23)
     o.loss_clamp_m = 0.5;
     o.workers = 1;
@@ -90,7 +90,8 @@ void TrainOptions::check() const {
     const int64_t deepest = ((input_width + f - 1) / f) * ((input_height + f - 1) / f);
     check_that(batch_size / replicas * deepest >= 2, "batch_size",
                "with batch_norm each replica's share of the batch must hold at least 2 images at this input size "
-               "(batch_size " + std::to_string(batch_size) + ", replicas " + std::to_string(replicas) + ")");
+               "(batch_size " +
+                   std::to_string(batch_size) + ", replicas " + std::to_string(replicas) + ")");
   }
   check_range("log_every", log_every, 1, 100000000);
   check_range("validate_every", validate_every, 0, 100000000);
@@ -201,7 +202,7 @@ double TrainOptions::learning_rate_at(int64_t step, int64_t total, int64_t frame
     lr *= std::pow(lr_decay, std::floor(epoch / lr_decay_epochs));
   } else {
     // During the warm-up the cosine has not started (t = 0), also in a run shorter than the warm-up.
-    double t = step < warmup_steps ? 0.0
+    double t = step < warmup_steps    ? 0.0
                : total > warmup_steps ? static_cast<double>(step - warmup_steps) / (total - warmup_steps)
                                       : 1.0;
     t = std::clamp(t, 0.0, 1.0);

@@ -11,16 +11,16 @@
 namespace scr {
 
 struct TrainOptions {
-  std::string preset = "cpu";       // the preset these values started from ("paper" | "cpu")
+  std::string preset = "cpu";  // the preset these values started from ("paper" | "cpu")
   // Network (engine/net): the paper's Table 1 times `width`, run at input_width x input_height.
-  double width = 1.0;               // channel multiplier; paper 1
-  bool batch_norm = false;          // BatchNorm after each layer; not in the paper (false)
-  int levels = 7;                   // encoder-decoder levels, 1-7; paper 7 (fewer: the deepest left out, for
-                                    // small inputs where they run at 1x1 pixels; net/coord_net.h)
-  int input_width = 640;            // paper 640x480
+  double width = 1.0;       // channel multiplier; paper 1
+  bool batch_norm = false;  // BatchNorm after each layer; not in the paper (false)
+  int levels = 7;           // encoder-decoder levels, 1-7; paper 7 (fewer: the deepest left out, for
+                            // small inputs where they run at 1x1 pixels; net/coord_net.h)
+  int input_width = 640;    // paper 640x480
   int input_height = 480;
   // Adam.
-  double learning_rate = 1e-4;      // initial learning rate; paper 1e-4
+  double learning_rate = 1e-4;  // initial learning rate; paper 1e-4
   double beta1 = 0.9;
   double beta2 = 0.999;
   double eps = 1e-8;
@@ -32,9 +32,9 @@ struct TrainOptions {
   double lr_decay_epochs = 200;
   double lr_min_factor = 0.02;
   int warmup_steps = 0;
-  int batch_size = 16;              // paper 16
-  double epochs = 800;              // run length; an epoch is one pass over the training frames; paper 800
-  int max_steps = 0;                // if > 0, the run length in steps instead of epochs
+  int batch_size = 16;  // paper 16
+  double epochs = 800;  // run length; an epoch is one pass over the training frames; paper 800
+  int max_steps = 0;    // if > 0, the run length in steps instead of epochs
   // Loss: the paper's eq. 1 (mean Euclidean distance, metres) plus ray_angle_weight times the mean ray
   // angle error in pixels of the sample's image (net::masked_ray_angle_loss, sample_ray_camera: about the
   // reprojection error under the sample's true pose; blind to errors along the viewing ray, as the solver is).
@@ -53,24 +53,24 @@ struct TrainOptions {
                                // the cpu preset's 64x48 it measured slower on the CPU in fp32 and no
                                // faster in bf16 (docs/training.md item 33); cuDNN's bf16 kernels prefer it
   // Data.
-  bool augment = true;              // false: the paper's "noaug" ablation
-  AugmentOptions augmentation;      // ranges and mix (paper defaults)
-  int workers = 2;                  // data-loading / augmentation threads
-  int prefetch = 4;                 // batches prepared ahead of the optimiser
-  int torch_threads = 0;            // LibTorch intra-op threads; 0 = its default
-  int replicas = 1;                 // data parallel on the CPU: this many copies of the network, each on its
-                                    // own thread with its share of the batch, gradients summed into one
-                                    // Adam step (1 = none; BatchNorm statistics are per share;
-                                    // ignored on cuda)
+  bool augment = true;          // false: the paper's "noaug" ablation
+  AugmentOptions augmentation;  // ranges and mix (paper defaults)
+  int workers = 2;              // data-loading / augmentation threads
+  int prefetch = 4;             // batches prepared ahead of the optimiser
+  int torch_threads = 0;        // LibTorch intra-op threads; 0 = its default
+  int replicas = 1;             // data parallel on the CPU: this many copies of the network, each on its
+                                // own thread with its share of the batch, gradients summed into one
+                                // Adam step (1 = none; BatchNorm statistics are per share;
+                                // ignored on cuda)
   // Monitoring and safety.
-  int log_every = 20;               // steps between metrics-log lines
-  int validate_every = 500;         // steps between validations (also one at the end); 0 = only at the end
-  int validation_frames = 20;       // test frames (evenly spaced) used by validation
-  int checkpoint_every = 500;       // steps between checkpoints (also on stop and at the end)
-  uint64_t seed = 1;                // initialisation, frame order and augmentation all follow from it
-  std::string device = "auto";      // cpu | cuda | auto (cuda when available)
+  int log_every = 20;           // steps between metrics-log lines
+  int validate_every = 500;     // steps between validations (also one at the end); 0 = only at the end
+  int validation_frames = 20;   // test frames (evenly spaced) used by validation
+  int checkpoint_every = 500;   // steps between checkpoints (also on stop and at the end)
+  uint64_t seed = 1;            // initialisation, frame order and augmentation all follow from it
+  std::string device = "auto";  // cpu | cuda | auto (cuda when available)
 
-  void check() const;               // throws scr::Error naming the field
+  void check() const;  // throws scr::Error naming the field
   Json to_json() const;
   // Missing keys keep their current values (so a file can override a preset); unknown keys are errors.
   void merge_json(const Json& json, const std::string& where);

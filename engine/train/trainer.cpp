@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstring>
 #include <condition_variable>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <functional>
@@ -107,7 +107,8 @@ class BatchLoader {
           colors.push_back(a.frame.color);
           coords.push_back(a.frame.coords);
           const Eigen::Vector3d c = rc.centre_world - centre_;  // in the network's frame (the target's)
-          centres.insert(centres.end(), {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
+          centres.insert(centres.end(),
+                         {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
           focals.push_back(static_cast<float>(rc.focal_px));
         }
         const int64_t n = o_.batch_size;
@@ -299,8 +300,7 @@ void TrainingSession::run(Job& job) {
   std::unique_ptr<torch::optim::Adam> adam;
   auto make_adam = [&](Model& m) {
     adam = std::make_unique<torch::optim::Adam>(
-        m.impl()->net->parameters(),
-        torch::optim::AdamOptions(o.learning_rate).betas({o.beta1, o.beta2}).eps(o.eps));
+        m.impl()->net->parameters(), torch::optim::AdamOptions(o.learning_rate).betas({o.beta1, o.beta2}).eps(o.eps));
   };
   const bool resumed = request_.resume && fs::exists(state_file);
   if (resumed) {
@@ -555,7 +555,9 @@ void TrainingSession::run(Job& job) {
       lap(split.sync);
     }
     const double loss_value = loss_parts.euclidean_m + o.ray_angle_weight * loss_parts.ray_angle_px;
-    if (!std::isfinite(loss_value)) fail(out.string(), "training diverged (loss is " + std::to_string(loss_value) + ") at step " + std::to_string(step));
+    if (!std::isfinite(loss_value))
+      fail(out.string(),
+           "training diverged (loss is " + std::to_string(loss_value) + ") at step " + std::to_string(step));
     ++step;
     loss_sum += loss_parts.euclidean_m;
     angle_sum += loss_parts.ray_angle_px;
@@ -575,8 +577,8 @@ void TrainingSession::run(Job& job) {
       ev.steps_per_s = rate;
       ev.elapsed_s = elapsed;
       ev.eta_s = (total - step) / std::max(1e-9, rate);
-      Json line = {{"step", step}, {"epoch", epoch}, {"loss", ev.loss}, {"lr", lr}, {"steps_per_s", rate},
-                   {"elapsed_s", elapsed}};
+      Json line = {{"step", step}, {"epoch", epoch},      {"loss", ev.loss},
+                   {"lr", lr},     {"steps_per_s", rate}, {"elapsed_s", elapsed}};
       if (o.ray_angle_weight > 0) line["ray_angle_px"] = ev.ray_angle_px;
       // Mean seconds per step: waiting for the loader, batch to tensors, forward + backward (with the
       // replicas' gradient sum), the Adam step, the replicas' weight copies.
@@ -603,10 +605,15 @@ void TrainingSession::run(Job& job) {
       ev.epoch = epoch;
       ev.elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
       ev.validation = m;
-      append_line(metrics, {{"step", step}, {"epoch", epoch}, {"elapsed_s", ev.elapsed_s},
-                            {"val", {{"frames", m.frames}, {"median_coord_error_m", m.median_coord_error_m},
-                                     {"within_share", m.within_share}, {"median_rotation_deg", m.median_rotation_deg},
-                                     {"median_translation_m", m.median_translation_m}}}});
+      append_line(metrics, {{"step", step},
+                            {"epoch", epoch},
+                            {"elapsed_s", ev.elapsed_s},
+                            {"val",
+                             {{"frames", m.frames},
+                              {"median_coord_error_m", m.median_coord_error_m},
+                              {"within_share", m.within_share},
+                              {"median_rotation_deg", m.median_rotation_deg},
+                              {"median_translation_m", m.median_translation_m}}}});
       events_.push(ev);
       make_snapshot();
     }

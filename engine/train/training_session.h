@@ -19,10 +19,10 @@ namespace scr {
 
 struct TrainRequest {
   fs::path scene_dir;
-  SceneOptions scene;      // its width/height are replaced by the options' input size
+  SceneOptions scene;  // its width/height are replaced by the options' input size
   TrainOptions options;
-  fs::path out_dir;        // the model folder: model.json, weights.pt, checkpoint.pt, metrics.jsonl
-  bool resume = false;     // continue from out_dir's checkpoint (same step, schedule, optimiser state)
+  fs::path out_dir;     // the model folder: model.json, weights.pt, checkpoint.pt, metrics.jsonl
+  bool resume = false;  // continue from out_dir's checkpoint (same step, schedule, optimiser state)
   // A new run from this model folder's weights, BatchNorm statistics and scene centre instead of a fresh
   // network (step 0, fresh Adam, the options' schedule); its width and batch_norm must be the options', its
   // input size need not (fine-tuning at another resolution). Recorded in model.json as "init_model" (not a
@@ -41,15 +41,15 @@ struct ValidationMetrics {
 struct TrainEvent {
   enum class Kind { kStep, kValidation, kCheckpoint, kMessage, kFinished, kStopped, kFailed };
   Kind kind = Kind::kStep;
-  int64_t step = 0;          // steps done
+  int64_t step = 0;  // steps done
   int64_t total_steps = 0;
   double epoch = 0;
-  double loss = 0;           // mean training loss (eq. 1, metres) since the previous kStep event
-  double ray_angle_px = 0;   // mean ray angle term (pixels of the samples' images) over the same steps; 0 when its
-                             // weight is 0 (TrainOptions::ray_angle_weight)
+  double loss = 0;          // mean training loss (eq. 1, metres) since the previous kStep event
+  double ray_angle_px = 0;  // mean ray angle term (pixels of the samples' images) over the same steps; 0 when its
+                            // weight is 0 (TrainOptions::ray_angle_weight)
   double learning_rate = 0;
   double steps_per_s = 0;
-  double elapsed_s = 0;      // training time of this run (resumed runs: since the resume)
+  double elapsed_s = 0;  // training time of this run (resumed runs: since the resume)
   double eta_s = 0;
   ValidationMetrics validation;  // kValidation
   std::string message;           // kMessage, kCheckpoint (path), kFailed (error)
@@ -58,11 +58,11 @@ struct TrainEvent {
 // The latest look at the running network, for the Studio (immutable once published).
 struct TrainSnapshot {
   int64_t step = 0;
-  FrameId frame;             // a fixed validation frame
-  cv::Mat color;             // its colour at the input size
-  cv::Mat predicted;         // CV_32FC3 network prediction
-  cv::Mat ground_truth;      // CV_32FC3
-  PinholeCamera camera;      // at the input size
+  FrameId frame;         // a fixed validation frame
+  cv::Mat color;         // its colour at the input size
+  cv::Mat predicted;     // CV_32FC3 network prediction
+  cv::Mat ground_truth;  // CV_32FC3
+  PinholeCamera camera;  // at the input size
   Rigid3 world_from_cam;
 };
 
@@ -71,10 +71,10 @@ class TrainingSession {
   explicit TrainingSession(TrainRequest request);
   ~TrainingSession();
 
-  void start();   // throws scr::Error if already running; errors of the run arrive as a kFailed event
+  void start();  // throws scr::Error if already running; errors of the run arrive as a kFailed event
   void pause();
   void resume();
-  void stop();    // writes a checkpoint, then the run ends with a kStopped event
+  void stop();  // writes a checkpoint, then the run ends with a kStopped event
   void wait();
   bool running() const { return job_.running(); }
   Job::State state() const { return job_.state(); }

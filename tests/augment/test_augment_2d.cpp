@@ -221,7 +221,7 @@ TEST(augment, two_d_subpixel_labels_lie_on_the_sampled_ray) {
       ++n;
     }
   ASSERT_GT(n, w * h / 2);
-  EXPECT_LT(max_sub, 1e-5);                 // float precision, metres
+  EXPECT_LT(max_sub, 1e-5);                    // float precision, metres
   EXPECT_GT(sum_nearest / n, 1000 * max_sub);  // the nearest rule is measurably off (the check can fail)
   EXPECT_TRUE(test::same_bytes(sub.color, nearest.color));
 }

@@ -294,7 +294,8 @@ TEST(augment, sample_ray_camera_is_the_camera_the_labels_project_through) {
       for (int u = 0; u < w; ++u) {
         if (!a.mask.at<uint8_t>(v, u)) continue;
         const cv::Vec3f p = a.coords.at<cv::Vec3f>(v, u);
-        const Eigen::Vector3d d = a.world_from_cam.rotation.transpose() * (Eigen::Vector3d(p[0], p[1], p[2]) - rc.centre_world);
+        const Eigen::Vector3d d =
+            a.world_from_cam.rotation.transpose() * (Eigen::Vector3d(p[0], p[1], p[2]) - rc.centre_world);
         s.push_back({d.x() / d.z(), static_cast<double>(u), d.y() / d.z(), static_cast<double>(v)});
       }
     EXPECT_GT(s.size(), static_cast<size_t>(w * h / 3));
@@ -305,7 +306,8 @@ TEST(augment, sample_ray_camera_is_the_camera_the_labels_project_through) {
       for (const auto& q : s) ma += q[2 * axis], mu += q[2 * axis + 1];
       ma /= s.size(), mu /= s.size();
       double cov = 0, var = 0;
-      for (const auto& q : s) cov += (q[2 * axis] - ma) * (q[2 * axis + 1] - mu), var += (q[2 * axis] - ma) * (q[2 * axis] - ma);
+      for (const auto& q : s)
+        cov += (q[2 * axis] - ma) * (q[2 * axis + 1] - mu), var += (q[2 * axis] - ma) * (q[2 * axis] - ma);
       line[axis][0] = cov / var;
       line[axis][1] = mu - line[axis][0] * ma;
     }
@@ -313,7 +315,8 @@ TEST(augment, sample_ray_camera_is_the_camera_the_labels_project_through) {
     r.focal_v = line[1][0];
     for (const auto& q : s)
       for (int axis = 0; axis < 2; ++axis)
-        r.max_residual_px = std::max(r.max_residual_px, std::abs(line[axis][0] * q[2 * axis] + line[axis][1] - q[2 * axis + 1]));
+        r.max_residual_px =
+            std::max(r.max_residual_px, std::abs(line[axis][0] * q[2 * axis] + line[axis][1] - q[2 * axis + 1]));
     return r;
   };
   AugmentOptions o;

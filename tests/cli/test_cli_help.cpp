@@ -68,10 +68,10 @@ TEST(cli, every_command_has_a_help_without_duplicate_options) {
 
 // Numbers a flag cannot hold are usage errors (exit 2) naming the flag, not a silent wrap-around or infinity.
 TEST(cli, out_of_range_numbers_are_usage_errors_naming_the_flag) {
-  for (const std::string& args : {std::string("train --print-config --steps 99999999999"),
-                                  std::string("train --print-config --lr 1e999"),
-                                  std::string("train --print-config --seed 99999999999999999999999"),
-                                  std::string("localize --oracle --scene /nonexistent --hypotheses -99999999999")}) {
+  for (const std::string& args :
+       {std::string("train --print-config --steps 99999999999"), std::string("train --print-config --lr 1e999"),
+        std::string("train --print-config --seed 99999999999999999999999"),
+        std::string("localize --oracle --scene /nonexistent --hypotheses -99999999999")}) {
     auto [rc, text] = capture(scr_command() + " " + args);
     EXPECT_EQ(rc, 2) << args << ":\n" << text;
     const std::string flag = args.substr(args.rfind("--"), args.rfind(' ') - args.rfind("--"));
@@ -111,13 +111,13 @@ TEST(cli, train_print_config_resolves_preset_config_and_flags) {
   const Json printed = print_config("--preset cpu --steps 7 --batch 6 --config '" + config.string() + "'");
   ASSERT_TRUE(cpu.is_object() && paper.is_object() && printed.is_object());
   EXPECT_NE(cpu.at("width"), paper.at("width"));
-  EXPECT_EQ(printed.at("max_steps"), 7);                                            // the flag
-  EXPECT_EQ(printed.at("batch_size"), 6);                                           // the flag over the config
-  EXPECT_EQ(printed.at("device"), "cpu");                                           // the config's, no flag
+  EXPECT_EQ(printed.at("max_steps"), 7);   // the flag
+  EXPECT_EQ(printed.at("batch_size"), 6);  // the flag over the config
+  EXPECT_EQ(printed.at("device"), "cpu");  // the config's, no flag
   EXPECT_EQ(print_config("--preset cpu --device cuda --config '" + config.string() + "'").at("device"), "cuda");
-  EXPECT_DOUBLE_EQ(printed.at("learning_rate").get<double>(), 0.0007);              // the config
+  EXPECT_DOUBLE_EQ(printed.at("learning_rate").get<double>(), 0.0007);  // the config
   EXPECT_DOUBLE_EQ(printed.at("augmentation").at("translation_max_m").get<double>(), 0.9);
-  EXPECT_EQ(printed.at("width"), cpu.at("width"));                                  // the preset's, kept
+  EXPECT_EQ(printed.at("width"), cpu.at("width"));  // the preset's, kept
   EXPECT_EQ(printed.at("augmentation").at("rotation_max_deg"), cpu.at("augmentation").at("rotation_max_deg"));
 
   // Complete: applied over the other preset it gives the same options back.

@@ -15,8 +15,8 @@ namespace scr::test {
 std::optional<fs::path> test_data_dir();
 
 // Skips the current test with a message when $SCR_TEST_DATA is not set.
-#define SCR_REQUIRE_TEST_DATA(var)                                                        \
-  auto var##_opt = ::scr::test::test_data_dir();                                          \
+#define SCR_REQUIRE_TEST_DATA(var)                                                     \
+  auto var##_opt = ::scr::test::test_data_dir();                                       \
   if (!var##_opt) GTEST_SKIP() << "SCR_TEST_DATA is not set: skipping real-data test"; \
   const ::scr::fs::path var = *var##_opt
 

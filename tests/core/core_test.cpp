@@ -137,8 +137,9 @@ TEST(core, progress_bar_counts_elapsed_time_from_set_elapsed) {
 
 // The bf16 flags are read from the first "flags" line of a /proc/cpuinfo text, as whole words.
 TEST(core, cpu_flags_name_bf16_support) {
-  const CpuFeatures zen = parse_cpu_flags("processor\t: 0\nflags\t\t: fpu avx2 avx512f avx512_bf16 avx512_vnni\n"
-                                          "processor\t: 1\nflags\t\t: fpu amx_bf16\n");
+  const CpuFeatures zen = parse_cpu_flags(
+      "processor\t: 0\nflags\t\t: fpu avx2 avx512f avx512_bf16 avx512_vnni\n"
+      "processor\t: 1\nflags\t\t: fpu amx_bf16\n");
   EXPECT_TRUE(zen.known);
   EXPECT_TRUE(zen.avx512_bf16);
   EXPECT_FALSE(zen.amx_bf16);  // only the first processor's line is read

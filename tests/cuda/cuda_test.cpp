@@ -16,11 +16,11 @@ namespace {
 
 // Skips without a usable CUDA device, unless SCR_REQUIRE_CUDA=1 (the GPU run sets it): there a missing device
 // is a failure, so that a build that cannot reach the GPU does not pass as "skipped".
-#define SKIP_WITHOUT_CUDA()                                                                          \
-  if (!cuda_available()) {                                                                           \
-    const char* require = std::getenv("SCR_REQUIRE_CUDA");                                           \
+#define SKIP_WITHOUT_CUDA()                                                                                  \
+  if (!cuda_available()) {                                                                                   \
+    const char* require = std::getenv("SCR_REQUIRE_CUDA");                                                   \
     if (require && std::string(require) == "1") FAIL() << "SCR_REQUIRE_CUDA=1 but no CUDA device is usable"; \
-    GTEST_SKIP() << "no CUDA device is usable (this LibTorch build or machine has none)";            \
+    GTEST_SKIP() << "no CUDA device is usable (this LibTorch build or machine has none)";                    \
   }
 
 std::vector<TrainEvent> run_to_end(TrainingSession& s) {

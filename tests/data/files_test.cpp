@@ -39,8 +39,10 @@ TEST(data, pose_parses_tabs_and_crlf) {
 TEST(data, pose_rejects_bad_files_with_the_file_name) {
   std::string ident = "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n";
   EXPECT_NO_THROW(parse_pose_text(ident, "a.pose.txt"));
-  EXPECT_NE(error_of([] { parse_pose_text("1 0 0 0\n0 1 0 0\n0 0 1", "t.pose.txt"); }).find("t.pose.txt"), std::string::npos);
-  EXPECT_NE(error_of([] { parse_pose_text("1 0 0 0\n0 1 0 0\n0 0 1 0\n", "t.pose.txt"); }).find("truncated"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_pose_text("1 0 0 0\n0 1 0 0\n0 0 1", "t.pose.txt"); }).find("t.pose.txt"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { parse_pose_text("1 0 0 0\n0 1 0 0\n0 0 1 0\n", "t.pose.txt"); }).find("truncated"),
+            std::string::npos);
   EXPECT_NE(error_of([] { parse_pose_text("1 0 0 nan\n0 1 0 0\n0 0 1 0\n0 0 0 1", "n.pose.txt"); }).find("not finite"),
             std::string::npos);
   EXPECT_NE(error_of([] { parse_pose_text("1 0 0 x\n0 1 0 0\n0 0 1 0\n0 0 0 1", "x.pose.txt"); }).find("not a number"),
@@ -72,7 +74,8 @@ TEST(data, split_file_accepts_crlf_comments_blank_lines) {
 }
 
 TEST(data, split_file_errors) {
-  EXPECT_NE(error_of([] { parse_split_text("# nothing\n\n", "TestSplit.txt"); }).find("empty split"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_split_text("# nothing\n\n", "TestSplit.txt"); }).find("empty split"),
+            std::string::npos);
   std::string e = error_of([] { parse_split_text("sequence1\nseq2\n", "TestSplit.txt"); });
   EXPECT_NE(e.find("TestSplit.txt:2"), std::string::npos);
   EXPECT_NE(e.find("seq2"), std::string::npos);
@@ -110,12 +113,15 @@ TEST(data, truncated_and_corrupt_images_are_errors_naming_the_file) {
   cv::Mat depth(48, 64, CV_16UC1, cv::Scalar(1234));
   std::vector<uint8_t> png = encode_png(depth);
   write_file_atomic(dir.path() / "trunc.depth.png", png.data(), png.size() / 2);
-  EXPECT_NE(error_of([&] { read_depth_image(dir.path() / "trunc.depth.png"); }).find("trunc.depth.png"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_depth_image(dir.path() / "trunc.depth.png"); }).find("trunc.depth.png"),
+            std::string::npos);
   write_file_atomic(dir.path() / "junk.color.png", std::string("this is not an image"));
-  EXPECT_NE(error_of([&] { read_color_image(dir.path() / "junk.color.png"); }).find("junk.color.png"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_color_image(dir.path() / "junk.color.png"); }).find("junk.color.png"),
+            std::string::npos);
   write_file_atomic(dir.path() / "empty.color.png", std::string());
   EXPECT_NE(error_of([&] { read_color_image(dir.path() / "empty.color.png"); }).find("empty"), std::string::npos);
-  EXPECT_NE(error_of([&] { read_color_image(dir.path() / "missing.color.png"); }).find("missing.color.png"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_color_image(dir.path() / "missing.color.png"); }).find("missing.color.png"),
+            std::string::npos);
 }
 
 TEST(data, npy_round_trip_and_header) {

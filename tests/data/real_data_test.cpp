@@ -45,8 +45,9 @@ TEST(data, real_redkitchen_cross_frame_geometry_and_colour) {
   for (int gap : {3, 10, 20, 39}) {
     CrossFrameStats c = cross_frame_consistency(a_cal, calibrated.load(frames[gap]));
     CrossFrameStats n = cross_frame_consistency(a_none, none.load(frames[gap]));
-    std::printf("frames %s -> +%d: median 3D %.2f cm (calibrated) %.2f cm (none); grey |diff| %.1f (calibrated) %.1f (none)\n",
-                frames[0].name().c_str(), gap, 100 * c.median_3d_m, 100 * n.median_3d_m, c.mean_abs_grey, n.mean_abs_grey);
+    std::printf(
+        "frames %s -> +%d: median 3D %.2f cm (calibrated) %.2f cm (none); grey |diff| %.1f (calibrated) %.1f (none)\n",
+        frames[0].name().c_str(), gap, 100 * c.median_3d_m, 100 * n.median_3d_m, c.mean_abs_grey, n.mean_abs_grey);
     ASSERT_GT(c.pixels, 50000);
     // (1) Geometry: a few cm at most, in both modes (both use consistent depth geometry).
     EXPECT_LT(c.median_3d_m, 0.03);

@@ -72,16 +72,18 @@ TEST(data, calibrated_registration_reprojects_into_colour_pixels_and_keeps_neare
   config.registration = Registration::kCalibrated;
   config.color = {320, 240, 262.5, 262.5, 160, 120};
   config.depth = {320, 240, 292.5, 292.5, 160, 120};
-  config.color_from_depth = Rigid3(rotation_from_axis_angle(Eigen::Vector3d(0, 2.0 * M_PI / 180, 0)), Eigen::Vector3d(-0.05, 0.0, 0.0));
+  config.color_from_depth =
+      Rigid3(rotation_from_axis_angle(Eigen::Vector3d(0, 2.0 * M_PI / 180, 0)), Eigen::Vector3d(-0.05, 0.0, 0.0));
   cv::Mat depth(240, 320, CV_16UC1, cv::Scalar(2000));
   depth(cv::Rect(140, 100, 40, 40)).setTo(1000);
-  depth.at<uint16_t>(5, 5) = 0;       // invalid
-  depth.at<uint16_t>(5, 6) = 65535;   // invalid
+  depth.at<uint16_t>(5, 5) = 0;      // invalid
+  depth.at<uint16_t>(5, 6) = 65535;  // invalid
   Rigid3 world_from_depth(rotation_from_axis_angle(Eigen::Vector3d(0.1, 0.2, 0.3)), Eigen::Vector3d(1, 2, 3));
   CoordinateImage ci = compute_scene_coordinates(depth, world_from_depth, config, config.color, config.color);
   Rigid3 world_from_color = color_world_from_cam(world_from_depth, config);
   // The colour pose is world_from_depth * inverse(color_from_depth).
-  EXPECT_LT((world_from_color.matrix() - (world_from_depth * config.color_from_depth.inverse()).matrix()).norm(), 1e-12);
+  EXPECT_LT((world_from_color.matrix() - (world_from_depth * config.color_from_depth.inverse()).matrix()).norm(),
+            1e-12);
   Frame f;
   f.coords = ci.coords;
   f.mask = ci.mask;
@@ -107,7 +109,8 @@ TEST(data, calibrated_registration_reprojects_into_colour_pixels_and_keeps_neare
   // the colour pixel at the box's projected centre holds a box point.
   Eigen::Vector3d box_centre_depth = config.depth.backproject(159.5, 119.5, 1.0);
   Eigen::Vector2d px = config.color.project(config.color_from_depth * box_centre_depth);
-  const cv::Vec3f& c = ci.coords.at<cv::Vec3f>(static_cast<int>(std::lround(px.y())), static_cast<int>(std::lround(px.x())));
+  const cv::Vec3f& c =
+      ci.coords.at<cv::Vec3f>(static_cast<int>(std::lround(px.y())), static_cast<int>(std::lround(px.x())));
   EXPECT_NEAR((depth_from_world * Eigen::Vector3d(c[0], c[1], c[2])).z(), 1.0, 1e-4);
 }
 
@@ -208,7 +211,8 @@ TEST(data, bad_frames_are_errors_naming_the_file_or_skipped) {
   SceneOptions skip = no_cache();
   skip.skip_bad_frames = true;
   Scene lenient = Scene::open(dir, skip);
-  for (const FrameId& id : lenient.frames(Split::kTrain)) EXPECT_FALSE(lenient.load_or_skip(id).has_value()) << id.name();
+  for (const FrameId& id : lenient.frames(Split::kTrain))
+    EXPECT_FALSE(lenient.load_or_skip(id).has_value()) << id.name();
   EXPECT_TRUE(lenient.load_or_skip(lenient.frames(Split::kTest)[0]).has_value());
 }
 
@@ -260,14 +264,21 @@ TEST(data, scene_config_json_round_trip_and_errors) {
   SceneConfig d = SceneConfig::from_json(c.to_json(), "cfg");
   EXPECT_EQ(d.registration, Registration::kNone);
   EXPECT_DOUBLE_EQ(d.color.fy, 201);
-  EXPECT_NE(error_of([] { SceneConfig::from_json(Json{{"regstration", "none"}}, "scene.json"); }).find("regstration"),
+  EXPECT_NE(error_of([] {
+              SceneConfig::from_json(Json{{"regstration", "none"}}, "scene.json");
+            }).find("regstration"),
             std::string::npos);
-  EXPECT_NE(error_of([] { SceneConfig::from_json(Json{{"registration", "maybe"}}, "scene.json"); }).find("maybe"),
+  EXPECT_NE(error_of([] {
+              SceneConfig::from_json(Json{{"registration", "maybe"}}, "scene.json");
+            }).find("maybe"),
             std::string::npos);
-  EXPECT_NE(error_of([] { SceneConfig::from_json(Json{{"color", {{"fx", -3}}}}, "scene.json"); }).find("color.fx"),
+  EXPECT_NE(error_of([] {
+              SceneConfig::from_json(Json{{"color", {{"fx", -3}}}}, "scene.json");
+            }).find("color.fx"),
             std::string::npos);
   // Registered depth with one camera given: it is both.
-  SceneConfig one = SceneConfig::from_json(Json{{"registration", "none"}, {"color", {{"width", 320}, {"height", 240}, {"fx", 250}, {"fy", 250}}}}, "c");
+  SceneConfig one = SceneConfig::from_json(
+      Json{{"registration", "none"}, {"color", {{"width", 320}, {"height", 240}, {"fx", 250}, {"fy", 250}}}}, "c");
   EXPECT_DOUBLE_EQ(one.depth.fx, 250);
   EXPECT_DOUBLE_EQ(one.depth.cx, 160);
 }
@@ -278,8 +289,8 @@ TEST(data, cli_coords_writes_the_frame_coordinates_and_errors_exit_nonzero) {
   if (!fs::exists(scr)) GTEST_SKIP() << "scr binary not built at " << scr;
   fs::path dir = test::small_synthetic_scene();
   fs::path out = tmp.path() / "c.npy";
-  std::string cmd = scr.string() + " coords --no-cache --scene " + dir.string() + " --frame seq-01/frame-000003 --out " +
-                    out.string() + " > /dev/null 2>&1";
+  std::string cmd = scr.string() + " coords --no-cache --scene " + dir.string() +
+                    " --frame seq-01/frame-000003 --out " + out.string() + " > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   Frame f = Scene::open(dir, no_cache()).load(FrameId::parse("seq-01/frame-000003"));
   cv::Mat c = read_npy(out);
@@ -289,8 +300,9 @@ TEST(data, cli_coords_writes_the_frame_coordinates_and_errors_exit_nonzero) {
   cv::patchNaNs(diff, 0);
   EXPECT_EQ(cv::norm(diff, cv::NORM_INF), 0);
   // A bad frame name and a missing scene are errors (exit 1), not crashes; a usage error exits 2.
-  std::string bad = scr.string() + " coords --no-cache --scene " + dir.string() + " --frame seq-01/frame-000999 --out " +
-                    out.string() + " > " + (tmp.path() / "err.txt").string() + " 2>&1";
+  std::string bad = scr.string() + " coords --no-cache --scene " + dir.string() +
+                    " --frame seq-01/frame-000999 --out " + out.string() + " > " + (tmp.path() / "err.txt").string() +
+                    " 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 1);
   EXPECT_NE(read_file_text(tmp.path() / "err.txt").find("frame-000999"), std::string::npos);
   std::string usage = scr.string() + " coords --frobnicate > /dev/null 2>&1";

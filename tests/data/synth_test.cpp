@@ -30,7 +30,8 @@ TEST(data, synth_depth_and_pose_agree_across_frames) {
     ASSERT_GT(s.pixels, 1000) << gap;
     EXPECT_LT(s.median_3d_m, 0.01) << gap;
     EXPECT_LT(s.mean_abs_grey, 25) << gap;
-    std::printf("synthetic gap %d: median 3D %.2f mm, grey %.1f over %d px\n", gap, 1000 * s.median_3d_m, s.mean_abs_grey, s.pixels);
+    std::printf("synthetic gap %d: median 3D %.2f mm, grey %.1f over %d px\n", gap, 1000 * s.median_3d_m,
+                s.mean_abs_grey, s.pixels);
   }
 }
 

@@ -36,7 +36,8 @@ TEST(net, table1_layers_and_parameter_count) {
   EXPECT_EQ(params["iconv0.weight"].sizes(), torch::IntArrayRef({16, 16, 3, 3}));
   EXPECT_EQ(params["coord_pred.weight"].sizes(), torch::IntArrayRef({3, 16, 3, 3}));
   int64_t n = net::parameter_count(*model);
-  std::printf("CoordNet width 1: %lld parameters, %.1f MB as float32\n", static_cast<long long>(n), n * 4.0 / (1 << 20));
+  std::printf("CoordNet width 1: %lld parameters, %.1f MB as float32\n", static_cast<long long>(n),
+              n * 4.0 / (1 << 20));
   EXPECT_GT(n * 4.0 / (1 << 20), 100);  // the paper's model is about 120 MB
   EXPECT_LT(n * 4.0 / (1 << 20), 140);
   // Strides: conv{i}a halves, upconv doubles.
@@ -109,7 +110,8 @@ TEST(net, ray_angle_loss_weighs_errors_across_the_ray_in_pixels) {
   p2.index_put_({1, 1, 0, 1}, 0.2f);
   const torch::Tensor c2 = torch::tensor({{1.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}});
   const torch::Tensor f2 = torch::tensor({50.0f, 100.0f});
-  const double e0 = 50.0 * 2.0 * std::sin(std::atan2(0.1, 2.0) / 2.0), e1 = 100.0 * 2.0 * std::sin(std::atan2(0.2, 4.0) / 2.0);
+  const double e0 = 50.0 * 2.0 * std::sin(std::atan2(0.1, 2.0) / 2.0),
+               e1 = 100.0 * 2.0 * std::sin(std::atan2(0.2, 4.0) / 2.0);
   EXPECT_NEAR(net::masked_ray_angle_loss(p2, t2, m2, c2, f2).item<double>(), (e0 + e1) / 2.0, 1e-3);
 }
 
@@ -193,9 +195,9 @@ TEST(net, precision_auto_follows_the_cpu_and_bf16_without_support_is_an_error) {
 // The same weights in fp32 and in bf16 (autocast) predict nearly the same coordinates. Tolerance: bf16 keeps
 // 8 significant bits (relative rounding 2^-9 per value) through 20 layers; measured here (width 0.25, 64x48)
 // at 0.1-0.2 % of the output's standard deviation at the median pixel and 0.4-1.2 % at the worst, so the
-// bounds are 1 % (median) and 5 % (worst pixel) of it. The output layer runs in float32, so the result is float32 in both.
-// Only where the CPU has bf16 (elsewhere the program never runs it: auto is fp32 and an explicit bf16 is
-// refused; oneDNN's emulation there rounds differently: measured on an AVX2-only EPYC at 6.2 % worst).
+// bounds are 1 % (median) and 5 % (worst pixel) of it. The output layer runs in float32, so the result is float32 in
+// both. Only where the CPU has bf16 (elsewhere the program never runs it: auto is fp32 and an explicit bf16 is refused;
+// oneDNN's emulation there rounds differently: measured on an AVX2-only EPYC at 6.2 % worst).
 TEST(net, bf16_forward_agrees_with_fp32_on_the_same_weights) {
   if (!cpu_features().bf16()) GTEST_SKIP() << "this CPU reports no bf16 support (" << cpu_features().describe() << ")";
   torch::manual_seed(4);
@@ -234,7 +236,8 @@ TEST(net, bf16_gradients_agree_with_fp32_at_small_inputs) {
     torch::manual_seed(6);
     net::CoordNet model(0.25, false, levels);
     model->train();
-    torch::Tensor x = torch::randn({4, 3, 48, 64}), target = torch::randn({4, 3, 48, 64}), mask = torch::ones({4, 1, 48, 64});
+    torch::Tensor x = torch::randn({4, 3, 48, 64}), target = torch::randn({4, 3, 48, 64}),
+                  mask = torch::ones({4, 1, 48, 64});
     auto grads = [&](bool bf16) {
       for (auto& p : model->parameters()) p.mutable_grad() = torch::Tensor();
       torch::Tensor pred;

@@ -158,8 +158,8 @@ TEST(studio, augment_lab_preview_is_the_engines_and_follows_the_sliders) {
   // The lab starts from the training tab's ranges, --train-config's included; --aug applies over them.
   const fs::path train_config = tmp.path() / "train.json";
   save_json_file(train_config, Json{{"augmentation", {{"rotation_max_deg", 3.0}, {"translation_max_m", 0.45}}}});
-  const Shot configured = shoot(tmp, "configured", base + "--train-config " + train_config.string() +
-                                                       " --aug translation_max_m=0.5");
+  const Shot configured =
+      shoot(tmp, "configured", base + "--train-config " + train_config.string() + " --aug translation_max_m=0.5");
   const Json& lab = configured.state["augment"]["options"];
   EXPECT_DOUBLE_EQ(lab["rotation_max_deg"].get<double>(), 3.0);
   EXPECT_DOUBLE_EQ(lab["translation_max_m"].get<double>(), 0.5);
@@ -173,7 +173,8 @@ TEST(studio, augment_lab_preview_is_the_engines_and_follows_the_sliders) {
   std::set<std::string> modes;
   for (int k = 0; k < 8; ++k) {
     Rng rng(ui::preview_sample_seed(1, k));
-    const std::string mode = to_string(sample_augment_params(TrainOptions::preset_options("cpu").augmentation, rng).mode);
+    const std::string mode =
+        to_string(sample_augment_params(TrainOptions::preset_options("cpu").augmentation, rng).mode);
     EXPECT_EQ(mix.state["augment"]["samples"][k]["mode"], mode) << "sample " << k;
     modes.insert(mode);
   }
@@ -641,8 +642,7 @@ TEST(studio, a_frame_gets_one_pose_from_every_caller) {
   for (int spin = 0; spin < 4000 && (live.running() || seen == 0); ++spin) {
     while (auto f = live.poll()) {
       ASSERT_TRUE(f->error.empty()) << f->error;
-      expect_same("live", f->id.name(), f->evaluation.success, f->evaluation.world_from_cam_est,
-                  f->evaluation.inliers);
+      expect_same("live", f->id.name(), f->evaluation.success, f->evaluation.world_from_cam_est, f->evaluation.inliers);
       ++seen;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

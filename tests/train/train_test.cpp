@@ -18,9 +18,9 @@ namespace {
 std::vector<TrainEvent> run_session(TrainingSession& s) {
   std::vector<TrainEvent> events;
   s.start();
-  while (s.running() || events.empty() || (events.back().kind != TrainEvent::Kind::kFinished &&
-                                           events.back().kind != TrainEvent::Kind::kStopped &&
-                                           events.back().kind != TrainEvent::Kind::kFailed)) {
+  while (s.running() || events.empty() ||
+         (events.back().kind != TrainEvent::Kind::kFinished && events.back().kind != TrainEvent::Kind::kStopped &&
+          events.back().kind != TrainEvent::Kind::kFailed)) {
     if (auto e = s.poll()) {
       events.push_back(*e);
     } else if (!s.running()) {
@@ -87,7 +87,7 @@ TEST(train, presets_and_options_check) {
   EXPECT_DOUBLE_EQ(paper.learning_rate, 1e-4);
   EXPECT_DOUBLE_EQ(paper.epochs, 800);
   EXPECT_DOUBLE_EQ(paper.width, 1.0);
-  EXPECT_EQ(paper.levels, 7);  // exactly Table 1
+  EXPECT_EQ(paper.levels, 7);                 // exactly Table 1
   EXPECT_DOUBLE_EQ(paper.loss_clamp_m, 0.0);  // eq. 1
   EXPECT_DOUBLE_EQ(paper.augmentation.p_3d, 0.5);
   // The paper's schedule: halved every 200 epochs.
@@ -192,11 +192,12 @@ TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
   EvaluationOptions eo;
   eo.keep_coords = true;
   std::vector<cv::Mat> sunk;  // what `scr eval --dump` is given
-  EvaluationRun run = evaluate_model(sc, m, eo, {}, {}, [&](const EvaluatedFrame& e, const cv::Mat& p, const cv::Mat& t) {
-    EXPECT_EQ(cv::norm(p, e.predicted, cv::NORM_INF), 0.0);
-    EXPECT_EQ(t.size(), p.size());
-    sunk.push_back(p);
-  });
+  EvaluationRun run =
+      evaluate_model(sc, m, eo, {}, {}, [&](const EvaluatedFrame& e, const cv::Mat& p, const cv::Mat& t) {
+        EXPECT_EQ(cv::norm(p, e.predicted, cv::NORM_INF), 0.0);
+        EXPECT_EQ(t.size(), p.size());
+        sunk.push_back(p);
+      });
   ASSERT_FALSE(run.frames.empty());
   EXPECT_EQ(sunk.size(), run.frames.size());
   const auto& tests = sc.frames(Split::kTest);
@@ -233,13 +234,14 @@ TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
   // Without keep_coords (as `scr eval --dump` runs) the sink still gets the images; the result holds none.
   eo.keep_coords = false;
   size_t calls = 0;
-  EvaluationRun lean = evaluate_model(sc, m, eo, {}, {}, [&](const EvaluatedFrame& e, const cv::Mat& p, const cv::Mat& t) {
-    EXPECT_TRUE(e.predicted.empty());
-    ASSERT_LT(calls, sunk.size());
-    EXPECT_EQ(cv::norm(p, sunk[calls], cv::NORM_INF), 0.0);
-    EXPECT_EQ(t.size(), p.size());
-    ++calls;
-  });
+  EvaluationRun lean =
+      evaluate_model(sc, m, eo, {}, {}, [&](const EvaluatedFrame& e, const cv::Mat& p, const cv::Mat& t) {
+        EXPECT_TRUE(e.predicted.empty());
+        ASSERT_LT(calls, sunk.size());
+        EXPECT_EQ(cv::norm(p, sunk[calls], cv::NORM_INF), 0.0);
+        EXPECT_EQ(t.size(), p.size());
+        ++calls;
+      });
   EXPECT_EQ(calls, lean.frames.size());
   EXPECT_EQ(calls, run.frames.size());
 }
@@ -574,7 +576,8 @@ TEST(train, bf16_tiny_run_lowers_the_loss_as_fp32_does) {
   run("bf16", l16);
   ASSERT_GE(l32.size(), 4u);
   ASSERT_EQ(l16.size(), l32.size());
-  std::printf("tiny run: fp32 loss %.3f -> %.3f m, bf16 %.3f -> %.3f m\n", l32.front(), l32.back(), l16.front(), l16.back());
+  std::printf("tiny run: fp32 loss %.3f -> %.3f m, bf16 %.3f -> %.3f m\n", l32.front(), l32.back(), l16.front(),
+              l16.back());
   EXPECT_LT(l16.back(), 0.6 * l16.front());
   EXPECT_LT(l16.back(), 1.5 * l32.back());  // not far behind fp32 after the same 250 steps
   EXPECT_NE(l16.back(), l32.back());        // and not fp32 under another name
