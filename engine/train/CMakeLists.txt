@@ -1,6 +1,6 @@
-# engine/train: batching, the training loop, checkpoints, TrainingSession. trainer.cpp includes torch; the
-# public headers (train_options.h, training_session.h) do not.
+# engine/train: batching, the training loop, checkpoints, TrainingSession. training_parts.h (the run's parts)
+# and the .cpp files include torch; the public headers (train_options.h, training_session.h) do not.
 scr_add_module(train
-  SOURCES train_options.cpp trainer.cpp
+  SOURCES train_options.cpp trainer.cpp training_parts.cpp
   DEPS scr::net scr::reloc scr::augment scr::data scr::core
   PRIVATE_DEPS ${TORCH_LIBRARIES})

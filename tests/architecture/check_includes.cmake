@@ -7,7 +7,7 @@ elseif(CHECK STREQUAL "torch")
   file(GLOB_RECURSE files ${ROOT}/engine/*.h ${ROOT}/engine/*.cpp ${ROOT}/ui/*.h ${ROOT}/ui/*.cpp ${ROOT}/app/*.h
        ${ROOT}/app/*.cpp)
   list(FILTER files EXCLUDE REGEX "/engine/(net|train)/")
-  set(pattern "#[ \t]*include[ \t]*[<\"](torch/|ATen/|c10/|net/coord_net\\.h|net/model_impl\\.h)")
+  set(pattern "#[ \t]*include[ \t]*[<\"](torch/|ATen/|c10/|net/coord_net\\.h|net/model_impl\\.h|net/torch_compat\\.h|train/training_parts\\.h)")
 elseif(CHECK STREQUAL "imgcodecs")
   file(GLOB_RECURSE files ${ROOT}/engine/*.h ${ROOT}/engine/*.cpp)
   set(pattern "#[ \t]*include[ \t]*[<\"]opencv2/(imgcodecs|highgui|opencv\\.hpp)")

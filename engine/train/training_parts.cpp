@@ -1,0 +1,268 @@
+#include "train/training_parts.h"
+
+#include <cmath>
+#include <exception>
+#include <fstream>
+#include <sstream>
+
+#include "core/log.h"
+#include "reloc/relocalizer.h"
+
+namespace scr::training {
+
+std::vector<Frame> load_training_frames(const Scene& scene, const std::function<bool()>& should_stop,
+                                        const MessageFn& message) {
+  const auto& ids = scene.frames(Split::kTrain);
+  message("loading " + std::to_string(ids.size()) + " training frames at " + std::to_string(scene.options().width) +
+          "x" + std::to_string(scene.options().height));
+  std::vector<Frame> frames;
+  for (const FrameId& id : ids) {
+    if (should_stop()) return {};
+    if (auto f = scene.load_or_skip(id)) frames.push_back(std::move(*f));
+  }
+  if (frames.empty()) fail(scene.dir().string(), "no usable training frames");
+  return frames;
+}
+
+Eigen::Vector3d mean_coordinate(const std::vector<Frame>& frames) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double n = 0;
+  for (const Frame& f : frames)
+    for (int v = 0; v < f.coords.rows; v += 2)
+      for (int u = 0; u < f.coords.cols; u += 2) {
+        const cv::Vec3f& c = f.coords.at<cv::Vec3f>(v, u);
+        if (std::isnan(c[0])) continue;
+        sum += Eigen::Vector3d(c[0], c[1], c[2]);
+        n += 1;
+      }
+  if (n == 0) throw Error("training frames have no valid scene coordinates");
+  return sum / n;
+}
+
+RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames, const MessageFn& message) {
+  const TrainOptions& o = request.options;
+  const fs::path& out = request.out_dir;
+  const fs::path checkpoint = out / "checkpoint.pt", state_file = out / "train_state.json";
+  const Json options_json = o.to_json();
+  RunStart start;
+  auto make_adam = [&]() {
+    start.adam = std::make_unique<torch::optim::Adam>(
+        start.model.impl()->net->parameters(),
+        torch::optim::AdamOptions(o.learning_rate).betas({o.beta1, o.beta2}).eps(o.eps));
+  };
+  start.resumed = request.resume && fs::exists(state_file);
+  if (start.resumed) {
+    Json state = load_json_file(state_file);
+    Json saved = state.value("options", Json::object());
+    for (const char* k : {"width", "batch_norm", "levels", "input_width", "input_height", "batch_size"}) {
+      if (saved.contains(k) && saved[k] != options_json[k])
+        fail(state_file.string(), std::string("checkpoint was made with ") + k + " = " + saved[k].dump() +
+                                      ", the options say " + options_json[k].dump() + " (mismatched checkpoint)");
+    }
+    start.model = Model::load(out, o.device);
+    make_adam();
+    try {
+      // Onto the model's device whatever device wrote it (a checkpoint written on cuda resumes on the CPU).
+      torch::load(*start.adam, checkpoint.string(), start.model.impl()->device);
+    } catch (const c10::Error& e) {
+      fail(checkpoint.string(), std::string("cannot read optimiser state (corrupt?): ") +
+                                    std::string(e.what_without_backtrace()).substr(0, 200));
+    }
+    start.step = state.value("step", int64_t{0});
+    message("resumed from " + checkpoint.string() + " at step " + std::to_string(start.step));
+    if (!request.init_model.empty()) message("init model " + request.init_model.string() + " ignored: resuming");
+    // Where the weights started, kept across --resume.
+    if (fs::exists(out / "model.json"))
+      start.init_record = load_json_file(out / "model.json").value("init_model", std::string());
+    return start;
+  }
+  if (request.resume) message("no checkpoint in " + out.string() + ": starting a new run");
+  if (!request.init_model.empty()) {
+    const fs::path& init = request.init_model;
+    if (fs::exists(init) && fs::equivalent(init, out))
+      fail(out.string(), "the init model folder is the output folder (train into another one)");
+    start.model = Model::load(init, o.device);  // errors name the folder's files
+    const ModelConfig& ic = start.model.config();
+    if (ic.width != o.width || ic.batch_norm != o.batch_norm || ic.levels != o.levels)
+      fail((init / "model.json").string(),
+           "init_model has width " + std::to_string(ic.width) + ", batch_norm " + (ic.batch_norm ? "on" : "off") +
+               ", levels " + std::to_string(ic.levels) + "; the options say width " + std::to_string(o.width) +
+               ", batch_norm " + (o.batch_norm ? "on" : "off") + ", levels " + std::to_string(o.levels));
+    start.model.impl()->config.input_width = o.input_width;  // the network is fully convolutional
+    start.model.impl()->config.input_height = o.input_height;
+    start.init_record = fs::absolute(init).string();
+    message("starting from " + init.string() + " (its weights, BatchNorm statistics and scene centre)");
+  } else {
+    ModelConfig mc;
+    mc.width = o.width;
+    mc.batch_norm = o.batch_norm;
+    mc.levels = o.levels;
+    mc.input_width = o.input_width;
+    mc.input_height = o.input_height;
+    mc.centre = mean_coordinate(frames);
+    start.model = Model::create(mc, o.device, o.seed);
+  }
+  make_adam();
+  std::ofstream(out / "metrics.jsonl", std::ios::trunc);  // a new run starts a new log
+  return start;
+}
+
+StepRunner::StepRunner(Model::Impl& impl, const TrainOptions& o, const MessageFn& message) : impl_(impl), o_(o) {
+  // One LibTorch thread per replica scales where intra-op threads do not (docs/training.md).
+  const int replicas = impl.device.is_cuda() ? 1 : o.replicas;
+  if (replicas != o.replicas)
+    message("replicas = " + std::to_string(o.replicas) + " is a CPU setting: on " + impl.device_name +
+            " one network takes the whole batch");
+  for (int r = 1; r < replicas; ++r) {
+    net::CoordNet c(impl.config.width, impl.config.batch_norm, impl.config.levels);
+    c->to(impl.device);
+    net::set_channels_last(*c, impl.channels_last);
+    c->train();
+    copies_.push_back(c);
+  }
+  // Only the weights are copied: the copies run in training mode only, where BatchNorm uses its share's
+  // statistics, so their running statistics are never read.
+  params_ = impl.net->parameters();
+  for (auto& c : copies_) copy_params_.push_back(c->parameters());
+  sync_copies();
+  threads_ = std::make_unique<ReplicaThreads>(static_cast<int>(copies_.size()));
+}
+
+void StepRunner::sync_copies() {
+  torch::NoGradGuard no_grad;
+  for (auto& cp : copy_params_)
+    for (size_t i = 0; i < params_.size(); ++i) cp[i].copy_(params_[i]);
+}
+
+// With loss_clamp_m the optimised term is the soft-clamped eq. 1 and the logged one eq. 1 itself; the ray
+// angle term is added when its weight is not 0. The parts' values are kept apart for the log.
+torch::Tensor StepRunner::loss_of(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
+                                  const torch::Tensor& cam_centres, const torch::Tensor& focals_px, double weight,
+                                  LossParts& parts) const {
+  const torch::Tensor dist = net::pixel_distances(pred, target);  // once, for both terms
+  torch::Tensor loss = net::masked_mean(net::soft_clamp(dist, o_.loss_clamp_m), mask);
+  if (o_.loss_clamp_m > 0) {
+    torch::NoGradGuard no_grad;
+    parts.euclidean_m = weight * net::masked_mean(dist, mask).item<double>();
+  } else {
+    parts.euclidean_m = weight * loss.item<double>();
+  }
+  if (o_.ray_angle_weight > 0) {
+    torch::Tensor angle = net::masked_ray_angle_loss(pred, target, mask, cam_centres, focals_px);
+    parts.ray_angle_px = weight * angle.item<double>();
+    loss = loss + o_.ray_angle_weight * angle;
+  }
+  return loss * weight;
+}
+
+// bf16: autocast on the calling thread, which is thread-local state, so each replica's thread sets it for
+// its own forward; the output is float32.
+torch::Tensor StepRunner::forward_in_precision(net::CoordNet& m, const torch::Tensor& x) const {
+  net::AutocastScope autocast(impl_.device, impl_.bf16());
+  return m->forward(x);
+}
+
+// Forward and backward of the whole batch; the gradient is that of the mean over all valid pixels.
+LossParts StepRunner::forward_backward(const torch::Tensor& x, const torch::Tensor& target, const torch::Tensor& mask,
+                                       const torch::Tensor& cam_centres, const torch::Tensor& focals_px) {
+  LossParts total;
+  if (copies_.empty()) {
+    loss_of(forward_in_precision(impl_.net, x), target, mask, cam_centres, focals_px, 1.0, total).backward();
+    return total;
+  }
+  const int64_t n = static_cast<int64_t>(copies_.size()) + 1;
+  // tensor_split: n shares whose sizes differ by at most one (chunk could leave a share of one image
+  // or fewer shares than replicas); TrainOptions::check() bounds the smallest one.
+  const auto xs = x.tensor_split(n, 0), ts = target.tensor_split(n, 0), ms = mask.tensor_split(n, 0);
+  const auto cs = cam_centres.tensor_split(n, 0), fs = focals_px.tensor_split(n, 0);
+  const double valid_total = std::max(1.0, mask.sum().item<double>());
+  std::vector<LossParts> parts(xs.size());
+  std::vector<std::exception_ptr> errors(xs.size());
+  const std::function<void(size_t)> run_share = [&](size_t i) {
+    try {
+      net::CoordNet& m = i == 0 ? impl_.net : copies_[i - 1];
+      // The model's gradients were zeroed by Adam; a copy's still hold the last step's.
+      if (i > 0)
+        for (auto& p : copy_params_[i - 1]) p.mutable_grad() = torch::Tensor();
+      // The loss is a mean over the share's valid pixels: weigh it by the share's part.
+      const double w = std::max(1.0, ms[i].sum().item<double>()) / valid_total;
+      loss_of(forward_in_precision(m, xs[i]), ts[i], ms[i], cs[i], fs[i], w, parts[i]).backward();
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  threads_->run(run_share);  // share 0 on this thread, the others on the copies' threads
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  torch::NoGradGuard no_grad;
+  for (size_t k = 1; k < xs.size(); ++k)
+    for (size_t i = 0; i < params_.size(); ++i)
+      if (copy_params_[k - 1][i].grad().defined()) params_[i].mutable_grad().add_(copy_params_[k - 1][i].grad());
+  for (const LossParts& p : parts) {
+    total.euclidean_m += p.euclidean_m;
+    total.ray_angle_px += p.ray_angle_px;
+  }
+  return total;
+}
+
+LossParts StepRunner::step(const Batch& b, torch::optim::Adam& adam, double learning_rate, TimeSplit& split,
+                           const std::function<void(double&)>& lap) {
+  for (auto& group : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(learning_rate);
+  // To the device (on cuda asynchronous copies from the loader's pinned tensors; on the CPU no copy).
+  const torch::Tensor x = net::to_model_input(impl_, b.colors);
+  const torch::Tensor target = b.target.to(impl_.device, /*non_blocking=*/true);
+  const torch::Tensor mask = b.mask.to(impl_.device, true);
+  const torch::Tensor cam_centres = b.cam_centres.to(impl_.device, true);
+  const torch::Tensor focals_px = b.focals_px.to(impl_.device, true);
+  lap(split.prepare);
+  std::lock_guard<std::mutex> lock(impl_.mutex);
+  adam.zero_grad();
+  const LossParts parts = forward_backward(x, target, mask, cam_centres, focals_px);
+  lap(split.forward_backward);
+  adam.step();
+  lap(split.optimiser);
+  sync_copies();
+  lap(split.sync);
+  return parts;
+}
+
+Checkpointer::Checkpointer(fs::path out_dir, Json extra, Json options, int64_t total_steps)
+    : out_(std::move(out_dir)), extra_(std::move(extra)), options_(std::move(options)), total_(total_steps) {}
+
+fs::path Checkpointer::save(const Model& model, torch::optim::Adam& adam, int64_t step) const {
+  const fs::path checkpoint = out_ / "checkpoint.pt";
+  model.save(out_, extra_);
+  std::ostringstream bytes;
+  torch::save(adam, bytes);
+  write_file_atomic(checkpoint, bytes.str());  // temporary file + rename, unique per call
+  save_json_file(out_ / "train_state.json", {{"step", step}, {"total_steps", total_}, {"options", options_}});
+  return checkpoint;
+}
+
+ValidationMetrics validate(const Scene& scene, const Model& model, int frames,
+                           const std::function<bool()>& should_stop) {
+  EvaluationOptions eval_options;
+  eval_options.max_frames = frames;
+  EvaluationRun r = evaluate_model(scene, model, eval_options, {}, should_stop);
+  ValidationMetrics m;
+  m.frames = static_cast<int>(r.frames.size());
+  m.median_coord_error_m = r.median_coord_error_m;
+  m.within_share = r.summary.within_share;
+  m.median_rotation_deg = r.summary.median_rotation_deg;
+  m.median_translation_m = r.summary.median_translation_m;
+  return m;
+}
+
+std::shared_ptr<TrainSnapshot> make_snapshot(const Model& model, const Frame& source, int64_t step) {
+  auto s = std::make_shared<TrainSnapshot>();
+  s->step = step;
+  s->frame = source.id;
+  s->color = source.color;
+  s->ground_truth = source.coords;
+  s->camera = source.camera;
+  s->world_from_cam = source.world_from_cam;
+  s->predicted = model.predict(source.color);
+  return s;
+}
+
+}  // namespace scr::training

@@ -1,0 +1,289 @@
+// The parts of a training run, torch side (for engine/train and its tests only; the public interface is
+// training_session.h): batching (BatchLoader), the model and optimiser a run starts from (start_run), the
+// step (StepRunner: the loss, data-parallel replicas, Adam), checkpoints (Checkpointer), validation and
+// snapshots. TrainingSession::run (trainer.cpp) puts them together.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <numeric>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "net/model_impl.h"
+#include "train/training_session.h"
+
+namespace scr::training {
+
+using MessageFn = std::function<void(const std::string&)>;
+
+// --- Batching ----------------------------------------------------------------------------------------------
+
+// One step's samples as host tensors, made by the loader's threads (so that the training thread only moves
+// them to the device): pinned (page-locked) memory when training on cuda, so that the copies run
+// asynchronously.
+struct Batch {
+  torch::Tensor colors;       // B x 3 x H x W float, normalised (net::colors_to_tensor)
+  torch::Tensor target;       // B x 3 x H x W, metres relative to the scene centre (0 where invalid)
+  torch::Tensor mask;         // B x 1 x H x W, 1 valid
+  torch::Tensor cam_centres;  // B x 3: each sample's camera centre relative to the scene centre (sample_ray_camera)
+  torch::Tensor focals_px;    // B: each sample's focal length, pixels of its image
+};
+
+// Prepares batches in worker threads: batch `s` holds the frames of positions [s B, (s + 1) B) of the
+// epoch-wise shuffled frame order, each augmented with a seed derived from (seed, s, j). Deterministic for a
+// seed whatever the number of workers; batches are handed over in step order. `centre`: the model's scene
+// centre (the targets are relative to it); `pinned`: host tensors in pinned memory (training on cuda).
+class BatchLoader {
+ public:
+  BatchLoader(const std::vector<Frame>& frames, const TrainOptions& o, int64_t first_step,
+              const Eigen::Vector3d& centre, bool pinned)
+      : frames_(frames), o_(o), centre_(centre), pinned_(pinned), next_(first_step), consume_(first_step) {
+    for (int i = 0; i < o.workers; ++i) threads_.emplace_back([this] { work(); });
+  }
+  ~BatchLoader() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+  Batch take() {
+    std::unique_lock<std::mutex> lock(m_);
+    cv_.wait(lock, [&] { return ready_.count(consume_) || !error_.empty(); });
+    if (!error_.empty()) throw Error(error_);
+    Batch b = std::move(ready_[consume_]);
+    ready_.erase(consume_++);
+    cv_.notify_all();
+    return b;
+  }
+
+ private:
+  size_t frame_at(int64_t position) const {
+    const int64_t n = static_cast<int64_t>(frames_.size());
+    int64_t epoch = position / n, offset = position % n;
+    std::lock_guard<std::mutex> lock(order_mutex_);
+    auto it = orders_.find(epoch);
+    if (it == orders_.end()) {
+      std::vector<size_t> order(n);
+      std::iota(order.begin(), order.end(), 0);
+      Rng rng(Rng::derive(o_.seed, 0xE0C0 + static_cast<uint64_t>(epoch)));
+      for (int64_t i = n - 1; i > 0; --i) std::swap(order[i], order[rng.below(static_cast<uint64_t>(i + 1))]);
+      if (orders_.size() > 4) orders_.erase(orders_.begin());
+      it = orders_.emplace(epoch, std::move(order)).first;
+    }
+    return it->second[offset];
+  }
+  void work() {
+    for (;;) {
+      int64_t step;
+      {
+        std::unique_lock<std::mutex> lock(m_);
+        cv_.wait(lock, [&] { return quit_ || next_ < consume_ + o_.prefetch; });
+        if (quit_) return;
+        step = next_++;
+      }
+      Batch b;
+      try {
+        std::vector<cv::Mat> colors, coords;
+        std::vector<float> centres, focals;
+        for (int j = 0; j < o_.batch_size; ++j) {
+          const Frame& f = frames_[frame_at(step * o_.batch_size + j)];
+          AugmentResult a;  // without augmentation: the frame itself (params: kOriginal)
+          if (o_.augment)
+            a = augment_with_params(f, o_.augmentation,
+                                    Rng::derive(Rng::derive(o_.seed, static_cast<uint64_t>(step)), j));
+          else
+            a.frame = f;
+          const SampleRayCamera rc = sample_ray_camera(a.frame, a.params);
+          colors.push_back(a.frame.color);
+          coords.push_back(a.frame.coords);
+          const Eigen::Vector3d c = rc.centre_world - centre_;  // in the network's frame (the target's)
+          centres.insert(centres.end(),
+                         {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
+          focals.push_back(static_cast<float>(rc.focal_px));
+        }
+        const int64_t n = o_.batch_size;
+        b.colors = net::colors_to_tensor(colors, pinned_);
+        net::coords_to_tensor(coords, centre_, b.target, b.mask, pinned_);
+        b.cam_centres = net::host_tensor({n, 3}, pinned_);
+        std::memcpy(b.cam_centres.data_ptr<float>(), centres.data(), centres.size() * sizeof(float));
+        b.focals_px = net::host_tensor({n}, pinned_);
+        std::memcpy(b.focals_px.data_ptr<float>(), focals.data(), focals.size() * sizeof(float));
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(m_);
+        error_ = std::string("data loader: ") + e.what();
+        cv_.notify_all();
+        return;
+      }
+      std::lock_guard<std::mutex> lock(m_);
+      ready_[step] = std::move(b);
+      cv_.notify_all();
+    }
+  }
+  const std::vector<Frame>& frames_;
+  const TrainOptions o_;
+  const Eigen::Vector3d centre_;
+  const bool pinned_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::map<int64_t, Batch> ready_;
+  int64_t next_, consume_;
+  bool quit_ = false;
+  std::string error_;
+  mutable std::mutex order_mutex_;
+  mutable std::map<int64_t, std::vector<size_t>> orders_;
+  std::vector<std::thread> threads_;
+};
+
+// The training frames at the input size, in memory (coordinates come from the cache after the first run);
+// frames the scene skips are left out. Empty when `should_stop` says so; throws when no frame is usable.
+std::vector<Frame> load_training_frames(const Scene& scene, const std::function<bool()>& should_stop,
+                                        const MessageFn& message);
+// The mean valid training coordinate (a fresh model's scene centre), metres.
+Eigen::Vector3d mean_coordinate(const std::vector<Frame>& frames);
+
+// --- The model and optimiser a run starts from -------------------------------------------------------------
+
+struct RunStart {
+  Model model;
+  std::unique_ptr<torch::optim::Adam> adam;
+  int64_t step = 0;         // the first step to run (the checkpoint's when resumed)
+  bool resumed = false;     // from out_dir's checkpoint
+  std::string init_record;  // where the weights started (model.json's "init_model"; "" for a fresh network)
+};
+// Fresh (seeded, centred on the frames' mean coordinate), resumed from the request's out_dir (options that
+// change the architecture or the batch must match the checkpoint's) or started from init_model's weights.
+// A new run truncates metrics.jsonl. Errors name the file.
+RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames, const MessageFn& message);
+
+// --- The step ----------------------------------------------------------------------------------------------
+
+// A step's loss for the log: eq. 1 in metres (whatever the clamp) and the ray angle term in pixels.
+struct LossParts {
+  double euclidean_m = 0, ray_angle_px = 0;
+};
+// Where a step's time went (seconds; on cuda only roughly: kernels run asynchronously and land wherever the
+// next synchronising call is).
+struct TimeSplit {
+  double wait = 0, prepare = 0, forward_backward = 0, optimiser = 0, sync = 0;
+};
+
+// Threads that live for the whole run, one per network copy (replicas > 1): run(f) calls f(i) for
+// i = 1..extra on them and f(0) on the caller, and returns when every call has returned. f must not throw.
+class ReplicaThreads {
+ public:
+  explicit ReplicaThreads(int extra) {
+    for (int i = 1; i <= extra; ++i) threads_.emplace_back([this, i] { loop(static_cast<size_t>(i)); });
+  }
+  ~ReplicaThreads() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      quit_ = true;
+    }
+    start_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+  void run(const std::function<void(size_t)>& f) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      task_ = &f;
+      pending_ = threads_.size();
+      ++generation_;
+    }
+    start_.notify_all();
+    f(0);
+    std::unique_lock<std::mutex> lock(m_);
+    done_.wait(lock, [&] { return pending_ == 0; });
+    task_ = nullptr;
+  }
+
+ private:
+  void loop(size_t i) {
+    net::configure_cpu_runtime();  // denormals flushed on this thread too
+    uint64_t seen = 0;
+    for (;;) {
+      const std::function<void(size_t)>* task;
+      {
+        std::unique_lock<std::mutex> lock(m_);
+        start_.wait(lock, [&] { return quit_ || generation_ != seen; });
+        if (quit_) return;
+        seen = generation_;
+        task = task_;
+      }
+      (*task)(i);
+      std::lock_guard<std::mutex> lock(m_);
+      if (--pending_ == 0) done_.notify_all();
+    }
+  }
+  std::mutex m_;
+  std::condition_variable start_, done_;
+  const std::function<void(size_t)>* task_ = nullptr;
+  size_t pending_ = 0;
+  uint64_t generation_ = 0;
+  bool quit_ = false;
+  std::vector<std::thread> threads_;
+};
+
+// One optimiser step on a batch: to the device, forward (in the model's precision) and backward of the
+// training loss (eq. 1, soft-clamped with loss_clamp_m, plus the ray angle term), one Adam step. With
+// replicas > 1 on the CPU, copies of the network each take a share of the batch on their own thread; their
+// gradients are summed into the model's, one Adam step updates the model, and the copies take its weights
+// again (BatchNorm normalises each share by its own statistics; the model's running statistics are those of
+// the first share).
+class StepRunner {
+ public:
+  StepRunner(Model::Impl& impl, const TrainOptions& options, const MessageFn& message);
+  // `lap(into)` adds the seconds since its last call to `into` (the trainer's per-step time split).
+  LossParts step(const Batch& batch, torch::optim::Adam& adam, double learning_rate, TimeSplit& split,
+                 const std::function<void(double&)>& lap);
+
+ private:
+  LossParts forward_backward(const torch::Tensor& x, const torch::Tensor& target, const torch::Tensor& mask,
+                             const torch::Tensor& cam_centres, const torch::Tensor& focals_px);
+  torch::Tensor loss_of(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
+                        const torch::Tensor& cam_centres, const torch::Tensor& focals_px, double weight,
+                        LossParts& parts) const;
+  torch::Tensor forward_in_precision(net::CoordNet& m, const torch::Tensor& x) const;
+  void sync_copies();
+
+  Model::Impl& impl_;
+  const TrainOptions& o_;
+  std::vector<net::CoordNet> copies_;
+  std::vector<torch::Tensor> params_;  // the model's, once: Adam and the copies update them in place
+  std::vector<std::vector<torch::Tensor>> copy_params_;
+  std::unique_ptr<ReplicaThreads> threads_;
+};
+
+// --- Checkpoints -------------------------------------------------------------------------------------------
+
+// Writes a checkpoint into the model folder: model.json + weights.pt (Model::save, with `extra`),
+// checkpoint.pt (Adam's state) and train_state.json (step, total, options), each atomically.
+class Checkpointer {
+ public:
+  Checkpointer(fs::path out_dir, Json extra, Json options, int64_t total_steps);
+  fs::path save(const Model& model, torch::optim::Adam& adam, int64_t step) const;  // returns checkpoint.pt
+
+ private:
+  fs::path out_;
+  Json extra_, options_;
+  int64_t total_;
+};
+
+// --- Validation and snapshots ------------------------------------------------------------------------------
+
+// evaluate_model on `frames` evenly spaced test frames: coordinate error and network + solver accuracy.
+ValidationMetrics validate(const Scene& scene, const Model& model, int frames,
+                           const std::function<bool()>& should_stop);
+// The Studio's look at the running network: its prediction of `source` (a test frame).
+std::shared_ptr<TrainSnapshot> make_snapshot(const Model& model, const Frame& source, int64_t step);
+
+}  // namespace scr::training

@@ -1,0 +1,111 @@
+// The parts of a training run (train/training_parts.h) on their own: batching is deterministic whatever the
+// number of loader threads, and a checkpoint written by Checkpointer is what start_run resumes from.
+// This test touches tensors, so it includes the torch-side header as engine/train does.
+#include <gtest/gtest.h>
+
+#include "common/test_support.h"
+#include "train/training_parts.h"
+
+namespace scr {
+namespace {
+
+TrainOptions small_options() {
+  TrainOptions o = TrainOptions::preset_options("cpu");
+  o.width = 0.25;
+  o.levels = 5;
+  o.replicas = 1;
+  o.input_width = 64;
+  o.input_height = 48;
+  o.batch_size = 4;
+  o.device = "cpu";
+  return o;
+}
+
+std::vector<Frame> frames_of(const fs::path& scene_dir, const TrainOptions& o) {
+  SceneOptions so;
+  so.width = o.input_width;
+  so.height = o.input_height;
+  Scene scene = Scene::open(scene_dir, so);
+  std::vector<std::string> said;
+  auto frames = training::load_training_frames(
+      scene, [] { return false; }, [&](const std::string& m) { said.push_back(m); });
+  EXPECT_EQ(said.size(), 1u);
+  EXPECT_NE(said.at(0).find("64x48"), std::string::npos) << said.at(0);
+  return frames;
+}
+
+}  // namespace
+
+TEST(train_parts, batches_are_the_same_whatever_the_loader_threads) {
+  const fs::path dir = test::small_synthetic_scene("room", 64, 48, 6, 2, 31);
+  TrainOptions o = small_options();
+  const std::vector<Frame> frames = frames_of(dir, o);
+  ASSERT_EQ(frames.size(), 6u);
+  const Eigen::Vector3d centre = training::mean_coordinate(frames);
+  std::vector<training::Batch> one, three;
+  {
+    o.workers = 1;
+    training::BatchLoader loader(frames, o, 3, centre, false);  // from step 3, as a resumed run
+    for (int s = 0; s < 5; ++s) one.push_back(loader.take());
+  }
+  {
+    o.workers = 3;
+    training::BatchLoader loader(frames, o, 3, centre, false);
+    for (int s = 0; s < 5; ++s) three.push_back(loader.take());
+  }
+  for (int s = 0; s < 5; ++s) {
+    EXPECT_EQ(one[s].colors.sizes(), torch::IntArrayRef({4, 3, 48, 64}));
+    EXPECT_TRUE(torch::equal(one[s].colors, three[s].colors)) << s;
+    EXPECT_TRUE(torch::equal(one[s].target, three[s].target)) << s;
+    EXPECT_TRUE(torch::equal(one[s].mask, three[s].mask)) << s;
+    EXPECT_TRUE(torch::equal(one[s].cam_centres, three[s].cam_centres)) << s;
+    EXPECT_TRUE(torch::equal(one[s].focals_px, three[s].focals_px)) << s;
+  }
+  EXPECT_FALSE(torch::equal(one[0].colors, one[1].colors));  // augmented samples of other frames
+}
+
+TEST(train_parts, a_checkpoint_is_what_start_run_resumes) {
+  test::TempDir tmp;
+  const fs::path dir = test::small_synthetic_scene("room", 64, 48, 6, 2, 31);
+  TrainRequest req;
+  req.scene_dir = dir;
+  req.out_dir = tmp.path() / "model";
+  req.options = small_options();
+  fs::create_directories(req.out_dir);
+  const std::vector<Frame> frames = frames_of(dir, req.options);
+  const training::MessageFn quiet = [](const std::string&) {};
+  training::RunStart fresh = training::start_run(req, frames, quiet);
+  EXPECT_FALSE(fresh.resumed);
+  EXPECT_EQ(fresh.step, 0);
+  // One step, so that Adam has state, then a checkpoint at step 7.
+  training::StepRunner runner(*fresh.model.impl(), req.options, quiet);
+  training::BatchLoader loader(frames, req.options, 0, fresh.model.config().centre, false);
+  training::TimeSplit split;
+  runner.step(loader.take(), *fresh.adam, 1e-3, split, [](double&) {});
+  const training::Checkpointer checkpointer(req.out_dir, Json::object(), req.options.to_json(), 100);
+  EXPECT_EQ(checkpointer.save(fresh.model, *fresh.adam, 7), req.out_dir / "checkpoint.pt");
+  for (const char* f : {"model.json", "weights.pt", "checkpoint.pt", "train_state.json"})
+    EXPECT_TRUE(fs::exists(req.out_dir / f)) << f;
+
+  req.resume = true;
+  training::RunStart resumed = training::start_run(req, frames, quiet);
+  EXPECT_TRUE(resumed.resumed);
+  EXPECT_EQ(resumed.step, 7);
+  const auto a = fresh.model.impl()->net->parameters(), b = resumed.model.impl()->net->parameters();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << i;
+  // The optimiser's state too: one more step from each gives the same weights.
+  training::StepRunner runner2(*resumed.model.impl(), req.options, quiet);
+  training::BatchLoader l1(frames, req.options, 7, fresh.model.config().centre, false);
+  training::BatchLoader l2(frames, req.options, 7, resumed.model.config().centre, false);
+  runner.step(l1.take(), *fresh.adam, 1e-3, split, [](double&) {});
+  runner2.step(l2.take(), *resumed.adam, 1e-3, split, [](double&) {});
+  const auto a2 = fresh.model.impl()->net->parameters(), b2 = resumed.model.impl()->net->parameters();
+  for (size_t i = 0; i < a2.size(); ++i) EXPECT_TRUE(torch::equal(a2[i], b2[i])) << i;
+  // A mismatched architecture is refused, naming the file.
+  req.options.width = 0.5;
+  EXPECT_NE(test::error_of([&] { training::start_run(req, frames, quiet); }).find("train_state.json"),
+            std::string::npos);
+}
+
+}  // namespace scr
