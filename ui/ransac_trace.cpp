@@ -95,30 +95,21 @@ void set_solver_option(SolverOptions& solver, uint64_t& seed, const std::string&
   char* end = nullptr;
   const double value = std::strtod(v.c_str(), &end);
   if (v.empty() || *end || !std::isfinite(value)) throw Error("'" + text + "': the value is not a number");
-  auto integer = [&]() {
-    if (value != std::floor(value) || std::abs(value) > 2e9) throw Error("'" + text + "': expected an integer");
-    return static_cast<int>(value);
-  };
-  SolverOptions o = solver;
-  if (key == "hypotheses" || key == "K") {
-    o.hypotheses = integer();
-  } else if (key == "inlier_threshold_px" || key == "tau") {
-    o.inlier_threshold_px = value;
-  } else if (key == "refinement_steps" || key == "R") {
-    o.refinement_steps = integer();
-  } else if (key == "refinement_max_inliers" || key == "P") {
-    o.refinement_max_inliers = integer();
-  } else if (key == "refinement_min_inliers" || key == "Q") {
-    o.refinement_min_inliers = integer();
-  } else if (key == "seed") {
-    if (value < 0 || value != std::floor(value)) throw Error("'" + text + "': the seed is a non-negative integer");
+  if (key == "seed") {
+    if (value < 0 || value != std::floor(value) || value >= 0x1p64)
+      throw Error("'" + text + "': the seed is a non-negative integer");
     seed = static_cast<uint64_t>(value);
     return;
-  } else {
-    throw Error("solver option '" + key +
-                "' does not exist (hypotheses, inlier_threshold_px, refinement_steps, refinement_max_inliers, "
-                "refinement_min_inliers, seed)");
   }
+  const SolverField* f = find_solver_field(key);
+  if (!f) {
+    std::string keys;
+    for (const SolverField& g : solver_fields())
+      keys += std::string(g.key) + (g.symbol[0] ? std::string(" (") + g.symbol + ")" : "") + ", ";
+    throw Error("solver option '" + key + "' does not exist (" + keys + "seed)");
+  }
+  SolverOptions o = solver;
+  f->set(o, value, f->key);
   o.check();
   solver = o;
 }

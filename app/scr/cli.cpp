@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -198,18 +199,21 @@ SceneOptions scene_options_from(const Args& args) {
   return o;
 }
 
-// The solver's options shared by `localize` modes: the paper's K, tau, R, P, Q and the threads.
+// The solver's options shared by `eval` and `localize`: the fields of solver_fields() (the paper's K, tau, R,
+// P, Q and the threads) with the struct's defaults, and the base seed.
 void add_solver_options(Args& args) {
-  SolverOptions d;
-  args.option("hypotheses", "K", "pose hypotheses per frame", std::to_string(d.hypotheses))
-      .option("tau", "PX", "inlier threshold, original image pixels", "10")
-      .option("refinement-steps", "R", "refinement steps at most", std::to_string(d.refinement_steps))
-      .option("refinement-inliers", "P", "inliers per refinement step at most",
-              std::to_string(d.refinement_max_inliers))
-      .option("refinement-min-inliers", "Q", "stop refining below this many inliers",
-              std::to_string(d.refinement_min_inliers))
-      .option("threads", "N", "solver threads per frame (0 = all cores); the pose does not depend on it", "1")
-      .option("seed", "N",
+  const SolverOptions d;
+  for (const SolverField& f : solver_fields()) {
+    std::string help = f.help;
+    if (f.symbol[0]) help += std::string(" (the paper's ") + f.symbol + ")";
+    std::string value_name = f.symbol[0] ? f.symbol : "N";
+    if (f.unit[0]) {  // a value with a unit is named by it: --tau PX
+      value_name = f.unit;
+      for (char& c : value_name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    }
+    args.option(f.flag, value_name, help, f.format(f.get(d)));
+  }
+  args.option("seed", "N",
               "base seed of the solver (and of the oracle's noise and outliers); a frame's seeds follow from it and "
               "the frame's name",
               "1");
@@ -217,12 +221,14 @@ void add_solver_options(Args& args) {
 
 SolverOptions solver_options_from(const Args& args) {
   SolverOptions o;
-  o.hypotheses = args.get_int("hypotheses");
-  o.inlier_threshold_px = args.get_double("tau");
-  o.refinement_steps = args.get_int("refinement-steps");
-  o.refinement_max_inliers = args.get_int("refinement-inliers");
-  o.refinement_min_inliers = args.get_int("refinement-min-inliers");
-  o.threads = args.get_int("threads");
+  for (const SolverField& f : solver_fields()) {
+    const double v = f.integer ? args.get_int(f.flag) : args.get_double(f.flag);
+    try {
+      f.set(o, v, std::string("--") + f.flag);
+    } catch (const Error& e) {
+      throw UsageError(e.what());  // names the flag
+    }
+  }
   o.check();
   return o;
 }

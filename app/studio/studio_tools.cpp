@@ -620,11 +620,14 @@ Json StudioApp::state_json() const {
     r["source"] = run.source_label;
     r["seed"] = run.seed;
     r["error"] = run.error;
-    r["solver"] = {{"hypotheses", run.solver.hypotheses},
-                   {"inlier_threshold_px", run.solver.inlier_threshold_px},
-                   {"refinement_steps", run.solver.refinement_steps},
-                   {"refinement_max_inliers", run.solver.refinement_max_inliers},
-                   {"refinement_min_inliers", run.solver.refinement_min_inliers}};
+    Json solver = Json::object();  // every field of solver_fields(), by its key
+    for (const SolverField& f : solver_fields()) {
+      if (f.integer)
+        solver[f.key] = static_cast<int>(f.get(run.solver));
+      else
+        solver[f.key] = f.get(run.solver);
+    }
+    r["solver"] = solver;
     r["step"] = ransac_state_.step;
     r["steps"] = run.error.empty() ? ui::player_step_count(run) : 0;
     if (run.error.empty()) {

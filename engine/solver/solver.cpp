@@ -21,14 +21,55 @@ constexpr uint64_t kRefinementStream = ~0ull;
 
 }  // namespace
 
+const std::vector<SolverField>& solver_fields() {
+  using O = SolverOptions;
+  static const std::vector<SolverField> fields = {
+      {"hypotheses", "hypotheses", "K", "", "pose hypotheses per frame", true, 1, 1e6, &O::hypotheses, nullptr},
+      {"inlier_threshold_px", "tau", "tau", "px", "inlier threshold, original image pixels", false, 1e-6, 1e6, nullptr,
+       &O::inlier_threshold_px},
+      {"refinement_steps", "refinement-steps", "R", "", "refinement steps at most", true, 0, 1000, &O::refinement_steps,
+       nullptr},
+      {"refinement_max_inliers", "refinement-inliers", "P", "", "inliers per refinement step at most", true, 3, 1e6,
+       &O::refinement_max_inliers, nullptr},
+      {"refinement_min_inliers", "refinement-min-inliers", "Q", "", "stop refining below this many inliers", true, 3,
+       1e6, &O::refinement_min_inliers, nullptr},
+      {"threads", "threads", "", "", "solver threads per frame (0 = all cores); the pose does not depend on it", true,
+       0, 1024, &O::threads, nullptr},
+  };
+  return fields;
+}
+
+const SolverField* find_solver_field(const std::string& name) {
+  for (const SolverField& f : solver_fields())
+    if (name == f.key || name == f.flag || (f.symbol[0] && name == f.symbol)) return &f;
+  return nullptr;
+}
+
+void SolverField::set(SolverOptions& o, double value, const std::string& name) const {
+  if (integer && value != std::floor(value))
+    throw Error("option " + name + ": " + format(value) + " is not an integer");
+  if (!(value >= lo && value <= hi))  // NaN fails too
+    throw Error("option " + name + " = " + format(value) + " is outside [" + format(lo) + ", " + format(hi) + "]");
+  if (integer)
+    o.*int_field = static_cast<int>(value);
+  else
+    o.*double_field = value;
+}
+
+std::string SolverField::format(double value) const {
+  std::ostringstream os;
+  os << value;
+  return os.str();
+}
+
 void SolverOptions::check() const {
-  check_range("hypotheses", hypotheses, 1, 1000000);
-  check_range("inlier_threshold_px", inlier_threshold_px, 1e-6, 1e6);
-  check_range("refinement_steps", refinement_steps, 0, 1000);
-  check_range("refinement_max_inliers", refinement_max_inliers, 3, 1000000);
-  check_range("refinement_min_inliers", refinement_min_inliers, 3, 1000000);
+  for (const SolverField& f : solver_fields()) {
+    const double v = f.get(*this);
+    if (!(v >= f.lo && v <= f.hi))
+      throw Error("option " + std::string(f.key) + " = " + f.format(v) + " is outside [" + f.format(f.lo) + ", " +
+                  f.format(f.hi) + "]");
+  }
   check_range("max_draws_per_hypothesis", max_draws_per_hypothesis, 1, 1000000);
-  check_range("threads", threads, 0, 1024);
   refine.check();
 }
 

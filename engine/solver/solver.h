@@ -26,8 +26,32 @@ struct SolverOptions {
   bool trace = false;                 // record every hypothesis and refinement step in SolverResult::trace
   RefineOptions refine;               // Levenberg-Marquardt per refinement step
 
-  void check() const;  // throws scr::Error naming the field
+  void check() const;  // throws scr::Error naming the field (the ranges of solver_fields() and the rest)
 };
+
+// The user-facing fields of SolverOptions, the one place their names, unit, help and range are written:
+// `scr`'s flags (--hypotheses, --tau, ...), scr-studio's --solver KEY=VALUE and the RANSAC player's editors,
+// the Studio's state JSON and SolverOptions::check() all read this list. Defaults are the struct's.
+struct SolverField {
+  const char* key;     // config / KEY=VALUE / JSON name, e.g. "inlier_threshold_px"
+  const char* flag;    // scr's flag without "--", e.g. "tau"
+  const char* symbol;  // the paper's symbol (K, tau, R, P, Q; also accepted as KEY), "" if none
+  const char* unit;    // "px", "" if none
+  const char* help;
+  bool integer;
+  double lo, hi;  // the allowed range
+  int SolverOptions::*int_field = nullptr;
+  double SolverOptions::*double_field = nullptr;
+
+  double get(const SolverOptions& o) const { return integer ? o.*int_field : o.*double_field; }
+  // Sets the field; throws scr::Error naming `name` when `value` is not an integer where one is needed or is
+  // outside [lo, hi].
+  void set(SolverOptions& o, double value, const std::string& name) const;
+  std::string format(double value) const;  // "256", "10"
+};
+const std::vector<SolverField>& solver_fields();
+// The field with this key, flag or symbol; nullptr if none.
+const SolverField* find_solver_field(const std::string& name);
 
 enum class SolverStatus {
   kOk,                     // a pose was found

@@ -82,6 +82,24 @@ TEST(cli, out_of_range_numbers_are_usage_errors_naming_the_flag) {
   EXPECT_EQ(rc, 0) << text;
 }
 
+// The solver's flags come from its registry (solver_fields): each is listed with the struct's default, and
+// a value outside its range is a usage error naming the flag.
+TEST(cli, solver_flags_come_from_the_registry) {
+  auto [rc, help] = capture(scr_command() + " eval --help");
+  ASSERT_EQ(rc, 0) << help;
+  for (const char* line : {"--hypotheses K", "--tau PX", "--refinement-steps R", "--refinement-inliers P",
+                           "--refinement-min-inliers Q", "--threads N"})
+    EXPECT_NE(help.find(line), std::string::npos) << line << " in:\n" << help;
+  EXPECT_NE(help.find("(default: 256)"), std::string::npos) << help;
+  EXPECT_NE(help.find("(default: 10)"), std::string::npos) << help;
+  auto [rc_tau, tau] = capture(scr_command() + " localize --oracle --scene /nonexistent --tau 0");
+  EXPECT_EQ(rc_tau, 2) << tau;
+  EXPECT_NE(tau.find("--tau"), std::string::npos) << tau;
+  auto [rc_k, k] = capture(scr_command() + " localize --oracle --scene /nonexistent --hypotheses 0");
+  EXPECT_EQ(rc_k, 2) << k;
+  EXPECT_NE(k.find("--hypotheses"), std::string::npos) << k;
+}
+
 // `scr train --print-config ARGS`, parsed; a failed run or unparsable output fails the test.
 Json print_config(const std::string& args) {
   auto [rc, text] = capture(scr_command() + " train --print-config " + args, /*with_stderr=*/false);

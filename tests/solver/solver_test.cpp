@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "common/test_support.h"
 #include "geometry/pose_error.h"
 #include "solver/ransac.h"
 #include "solver/solver.h"
@@ -238,4 +239,42 @@ TEST(solver, refinement_respects_q) {
 }
 
 }  // namespace
+}  // namespace scr
+
+namespace scr {
+
+// The registry of SolverOptions (solver_fields): every field reads back the struct's default, takes a value in
+// its range by key, flag and symbol, and refuses one outside it (or a fraction for an integer) naming the name
+// it was given; check() uses the same ranges.
+TEST(solver, options_registry_reads_back_defaults_and_names_bad_values) {
+  const SolverOptions d;
+  ASSERT_GE(solver_fields().size(), 6u);
+  EXPECT_DOUBLE_EQ(find_solver_field("K")->get(d), 256);
+  EXPECT_DOUBLE_EQ(find_solver_field("tau")->get(d), 10);
+  EXPECT_EQ(find_solver_field("inlier_threshold_px"), find_solver_field("tau"));
+  EXPECT_EQ(find_solver_field("refinement-inliers"), find_solver_field("P"));
+  EXPECT_EQ(find_solver_field("nope"), nullptr);
+  for (const SolverField& f : solver_fields()) {
+    SolverOptions o;
+    f.set(o, f.lo, f.key);
+    EXPECT_DOUBLE_EQ(f.get(o), f.lo) << f.key;
+    EXPECT_NO_THROW(o.check()) << f.key;
+    f.set(o, f.hi, f.key);
+    EXPECT_DOUBLE_EQ(f.get(o), f.hi) << f.key;
+    const std::string err = test::error_of([&] { f.set(o, f.hi + 1, std::string("--") + f.flag); });
+    EXPECT_NE(err.find(std::string("--") + f.flag), std::string::npos) << err;
+    EXPECT_NE(err.find("outside"), std::string::npos) << err;
+    if (f.integer) {
+      EXPECT_NE(test::error_of([&] { f.set(o, f.lo + 0.5, f.key); }).find("integer"), std::string::npos);
+    }
+    // check() refuses the same value set behind the registry's back.
+    SolverOptions bad;
+    if (f.integer)
+      bad.*f.int_field = static_cast<int>(f.hi) + 1;
+    else
+      bad.*f.double_field = f.hi * 2;
+    EXPECT_NE(test::error_of([&] { bad.check(); }).find(f.key), std::string::npos) << f.key;
+  }
+}
+
 }  // namespace scr

@@ -393,7 +393,11 @@ TEST(studio, solver_settings_parse_and_check) {
   EXPECT_EQ(seed, 9u);
   EXPECT_NE(test::error_of([&] { ui::set_solver_option(o, seed, "hypotheses=0"); }).find("hypotheses"),
             std::string::npos);
-  EXPECT_NE(test::error_of([&] { ui::set_solver_option(o, seed, "threads=2"); }).find("threads"), std::string::npos);
+  ui::set_solver_option(o, seed, "threads=2");  // every field of the registry, as scr's --threads
+  EXPECT_EQ(o.threads, 2);
+  const std::string unknown = test::error_of([&] { ui::set_solver_option(o, seed, "nope=2"); });
+  EXPECT_NE(unknown.find("nope"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("inlier_threshold_px (tau)"), std::string::npos) << unknown;  // the registry's list
   EXPECT_FALSE(test::error_of([&] { ui::set_solver_option(o, seed, "K=1.5"); }).empty());
   EXPECT_EQ(o.hypotheses, 64);  // a rejected value changes nothing
 }
