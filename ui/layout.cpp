@@ -33,12 +33,66 @@ ToolLayout tool_layout(float x, float y, float w, float h) {
   return l;
 }
 
-bool is_tool_name(const std::string& name) {
-  return name == "training" || name == "augment" || name == "ransac" || name == "inspector" || name == "live";
+const std::vector<ToolInfo>& tool_list() {
+  static const std::vector<ToolInfo> tools = {
+      {Tool::kTraining, "training", "Training", "Training", false},
+      {Tool::kAugment, "augment", "Augmentation", "Augmentation lab", false},
+      {Tool::kRansac, "ransac", "RANSAC", "RANSAC player", true},
+      {Tool::kInspector, "inspector", "Inspector", "Failure inspector", true},
+      {Tool::kLive, "live", "Live", "Live localisation", true},
+  };
+  return tools;
 }
 
-bool is_panel_name(const std::string& name) {
-  return name == "all" || name == "scene" || name == "images" || name == "3d" || is_tool_name(name);
+const ToolInfo& tool_info(Tool tool) {
+  for (const ToolInfo& t : tool_list())
+    if (t.tool == tool) return t;
+  return tool_list().front();  // not reached: every Tool has an entry
+}
+
+std::optional<Tool> parse_tool(const std::string& name) {
+  for (const ToolInfo& t : tool_list())
+    if (name == t.name) return t.tool;
+  return std::nullopt;
+}
+
+std::string tool_names(const char* separator) {
+  std::string s;
+  for (const ToolInfo& t : tool_list()) s += (s.empty() ? "" : separator) + std::string(t.name);
+  return s;
+}
+
+std::string PanelChoice::name() const {
+  switch (kind) {
+    case Kind::kAll:
+      return "all";
+    case Kind::kScene:
+      return "scene";
+    case Kind::kImages:
+      return "images";
+    case Kind::k3d:
+      return "3d";
+    case Kind::kTool:
+      return tool_info(tool).name;
+  }
+  return "all";
+}
+
+std::optional<PanelChoice> parse_panel(const std::string& name) {
+  PanelChoice c;
+  if (name == "all") return c;
+  for (auto [text, kind] : {std::pair{"scene", PanelChoice::Kind::kScene},
+                            std::pair{"images", PanelChoice::Kind::kImages}, std::pair{"3d", PanelChoice::Kind::k3d}})
+    if (name == text) {
+      c.kind = kind;
+      return c;
+    }
+  if (auto t = parse_tool(name)) {
+    c.kind = PanelChoice::Kind::kTool;
+    c.tool = *t;
+    return c;
+  }
+  return std::nullopt;
 }
 
 void place_next_window(const PanelRect& r, bool always) {

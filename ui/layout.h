@@ -3,7 +3,9 @@
 // user's own arrangement; the default applies to windows it does not know (and always in screenshot runs).
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace scr::ui {
 
@@ -25,11 +27,32 @@ struct ToolLayout {
 };
 ToolLayout tool_layout(float x, float y, float w, float h);
 
-// Panel names of `--panel`: "all" | "scene" | "images" | "3d" | "training" | "augment" | "ransac" | "inspector" |
-// "live". Returns false for others.
-bool is_panel_name(const std::string& name);
-// The tools (tabs of the Tools window in the full layout): "training", "augment", "ransac", "inspector", "live".
-bool is_tool_name(const std::string& name);
+// The Studio's tools, in the order of the Tools window's tabs. tool_list() is the one list of them: their
+// names (--tool, --panel, --state-json), tab labels and window titles.
+enum class Tool { kTraining, kAugment, kRansac, kInspector, kLive };
+struct ToolInfo {
+  Tool tool;
+  const char* name;   // "training", "augment", "ransac", "inspector", "live"
+  const char* tab;    // the Tools window's tab label
+  const char* title;  // the window's title with --panel TOOL
+  bool with_views;    // --panel TOOL shows the image panels and the 3D view beside it
+};
+const std::vector<ToolInfo>& tool_list();
+const ToolInfo& tool_info(Tool tool);
+std::optional<Tool> parse_tool(const std::string& name);
+std::string tool_names(const char* separator);  // "training, augment, ransac, inspector, live"
+
+// What the window shows (--panel): everything (all), one panel (scene, images, 3d) or one tool.
+struct PanelChoice {
+  enum class Kind { kAll, kScene, kImages, k3d, kTool } kind = Kind::kAll;
+  Tool tool = Tool::kTraining;  // with kTool
+  std::string name() const;     // as --panel takes it
+  bool is(Tool t) const { return kind == Kind::kTool && tool == t; }
+  // A tool shown with the image panels and the 3D view beside it (--panel ransac | inspector | live).
+  bool tool_view() const { return kind == Kind::kTool && tool_info(tool).with_views; }
+};
+// "all" | "scene" | "images" | "3d" | a tool's name; nullopt for others.
+std::optional<PanelChoice> parse_panel(const std::string& name);
 
 // A rectangle on screen, in framebuffer pixels from the top left (what a panel drew where; for --state-json).
 struct ScreenRect {

@@ -126,15 +126,16 @@ int main(int argc, char** argv) {
     } else if (a == "--frames") {
       shell.frames = to_int(a, value(), 1, 1000000);
     } else if (a == "--panel") {
-      app.panel = value();
-      if (!scr::ui::is_panel_name(app.panel))
-        usage_error("--panel '" + app.panel +
-                    "': expected all, scene, images, 3d, training, augment, ransac, inspector or live");
+      const std::string v = value();
+      const auto panel = scr::ui::parse_panel(v);
+      if (!panel) usage_error("--panel '" + v + "': expected all, scene, images, 3d, " + scr::ui::tool_names(", "));
+      app.panel = *panel;
     } else if (a == "--tool") {
-      app.tool = value();
+      const std::string v = value();
       tool_given = true;
-      if (!scr::ui::is_tool_name(app.tool))
-        usage_error("--tool '" + app.tool + "': expected training, augment, ransac, inspector or live");
+      const auto tool = scr::ui::parse_tool(v);
+      if (!tool) usage_error("--tool '" + v + "': expected " + scr::ui::tool_names(", "));
+      app.tool = *tool;
     } else if (a == "--frame") {
       app.frame = value();
     } else if (a == "--state-json") {
@@ -232,7 +233,7 @@ int main(int argc, char** argv) {
   if (bench && !points_given) app.point_budget = 1000000;
   if ((app.inspect_row >= 0 || !app.export_figures.empty()) && !app.evaluate)
     usage_error("--inspect-row and --export-figures need --evaluate");
-  if (!tool_given && scr::ui::is_tool_name(app.panel)) app.tool = app.panel;
+  if (!tool_given && app.panel.kind == scr::ui::PanelChoice::Kind::kTool) app.tool = app.panel.tool;
   app.screenshot = !shell.screenshot.empty() || bench;
   // Screenshot runs leave the CPU to the work they wait for (training, loading).
   if (!shell.screenshot.empty() && !fps_given) shell.max_fps = 30;

@@ -549,19 +549,20 @@ void StudioApp::draw_panels() {
   const float status_h = ImGui::GetFrameHeight() + 4;
   const ui::StudioLayout layout =
       ui::default_layout(vp->WorkPos.x, vp->WorkPos.y, vp->WorkSize.x, vp->WorkSize.y - status_h - 2);
-  const bool single = options_.panel != "all";
+  using Kind = ui::PanelChoice::Kind;
+  const bool single = options_.panel.kind != Kind::kAll;
   const ui::PanelRect full{vp->WorkPos.x, vp->WorkPos.y, vp->WorkSize.x, vp->WorkSize.y - status_h - 2};
   const bool always = options_.screenshot || single;
   const ImGuiWindowFlags flags =
       always ? ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse : 0;
   // --panel ransac|inspector|live: the tool with the image panels and the 3D view beside it.
-  const bool tool_view = options_.panel == "ransac" || options_.panel == "inspector" || options_.panel == "live";
+  const bool tool_view = options_.panel.tool_view();
   const ui::ToolLayout tools = ui::tool_layout(full.x, full.y, full.w, full.h);
-  auto show = [&](const std::string& name) {
-    return !single || options_.panel == name || (tool_view && (name == "images" || name == "3d"));
+  auto show = [&](Kind kind) {
+    return !single || options_.panel.kind == kind || (tool_view && (kind == Kind::kImages || kind == Kind::k3d));
   };
 
-  if (show("scene")) {
+  if (show(Kind::kScene)) {
     ui::place_next_window(single ? full : layout.scene, always);
     if (ImGui::Begin("Scene", nullptr, flags)) {
       ui::SceneBrowserView view;
@@ -596,7 +597,7 @@ void StudioApp::draw_panels() {
     ImGui::End();
   }
 
-  if (show("images")) {
+  if (show(Kind::kImages)) {
     ui::place_next_window(single ? (tool_view ? tools.images : full) : layout.images, always);
     if (ImGui::Begin("Images", nullptr, flags)) {
       ui::ImagesView view;
@@ -637,7 +638,7 @@ void StudioApp::draw_panels() {
     ImGui::End();
   }
 
-  if (show("3d")) {
+  if (show(Kind::k3d)) {
     ui::place_next_window(single ? (tool_view ? tools.view3d : full) : layout.view3d, always);
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(4, 4));
     if (ImGui::Begin("3D view", nullptr, flags)) {
@@ -659,19 +660,14 @@ void StudioApp::draw_panels() {
     ui::place_next_window(layout.training, always);
     if (ImGui::Begin("Tools", nullptr, flags)) {
       if (ImGui::BeginTabBar("##tools")) {
-        static const std::pair<const char*, const char*> kTabs[] = {{"training", "Training"},
-                                                                    {"augment", "Augmentation"},
-                                                                    {"ransac", "RANSAC"},
-                                                                    {"inspector", "Inspector"},
-                                                                    {"live", "Live"}};
-        for (const auto& [name, label] : kTabs) {
-          const ImGuiTabItemFlags tf = frames_ <= 1 && options_.tool == name ? ImGuiTabItemFlags_SetSelected : 0;
-          if (ImGui::BeginTabItem(label, nullptr, tf)) {
-            if (active_tool_ != name) {
-              active_tool_ = name;
+        for (const ui::ToolInfo& t : ui::tool_list()) {
+          const ImGuiTabItemFlags tf = frames_ <= 1 && options_.tool == t.tool ? ImGuiTabItemFlags_SetSelected : 0;
+          if (ImGui::BeginTabItem(t.tab, nullptr, tf)) {
+            if (active_tool_ != t.tool) {
+              active_tool_ = t.tool;
               refresh_lines();
             }
-            draw_tool(name);
+            draw_tool(t.tool);
             ImGui::EndTabItem();
           }
         }
@@ -679,14 +675,9 @@ void StudioApp::draw_panels() {
       }
     }
     ImGui::End();
-  } else if (ui::is_tool_name(options_.panel)) {
-    static const std::map<std::string, std::string> kTitles = {{"training", "Training"},
-                                                               {"augment", "Augmentation lab"},
-                                                               {"ransac", "RANSAC player"},
-                                                               {"inspector", "Failure inspector"},
-                                                               {"live", "Live localisation"}};
+  } else if (options_.panel.kind == Kind::kTool) {
     ui::place_next_window(tool_view ? tools.tool : full, always);
-    if (ImGui::Begin(kTitles.at(options_.panel).c_str(), nullptr, flags)) draw_tool(options_.panel);
+    if (ImGui::Begin(ui::tool_info(options_.panel.tool).title, nullptr, flags)) draw_tool(options_.panel.tool);
     ImGui::End();
   }
 

@@ -37,7 +37,7 @@ using Clock = std::chrono::steady_clock;
 struct StudioOptions {
   std::string scene_dir;          // --scene
   std::string model_dir;          // --model
-  std::string panel = "all";      // --panel: what the window shows (all | scene | images | 3d | training)
+  ui::PanelChoice panel;          // --panel: what the window shows (all | scene | images | 3d | a tool)
   bool screenshot = false;        // a screenshot or bench run: no ini file, wait for everything
   bool train = false;             // --train: start training at once
   fs::path train_config;          // --train-config F.json, merged into the cpu preset
@@ -47,8 +47,8 @@ struct StudioOptions {
   std::string device = "auto";    // --device for models
   fs::path recent_file;           // default: $XDG_CONFIG_HOME/scr/recent.json
   // Studio II: start-up state of the tools (the screenshot tests set it; the user sets it in the panels).
-  std::string tool = "training";  // --tool: the Tools window's tab in the full layout (--panel TOOL implies it)
-  std::string frame;              // --frame ID: browse this frame first
+  ui::Tool tool = ui::Tool::kTraining;  // --tool: the Tools window's tab in the full layout (--panel TOOL implies it)
+  std::string frame;                    // --frame ID: browse this frame first
   // --aug KEY=VALUE, in order: applied over the training tab's ranges (the cpu preset's, or --train-config's),
   // which the augmentation lab starts from, so "Use for training" keeps what they do not change (the
   // sliders' ticks mark the paper's values).
@@ -127,7 +127,7 @@ class StudioApp {
   void draw_panels();
 
   // Studio II tools (studio_tools.cpp).
-  bool tool_shown(const std::string& tool) const;
+  bool tool_shown(ui::Tool tool) const;
   bool view3d_shown() const;
   void init_tools();
   void reset_tools();  // a new scene: the tools' results belong to the old one
@@ -144,7 +144,7 @@ class StudioApp {
   void add_tool_lines(ui::LineSet& lines, float depth) const;
   bool tools_ready() const;
   std::string tools_waiting_for() const;
-  void draw_tool(const std::string& tool);
+  void draw_tool(ui::Tool tool);
   void draw_training_tool();
   void draw_augment_tool();
   void draw_ransac_tool();
@@ -213,7 +213,7 @@ class StudioApp {
   double last_dt_s_ = 0;
 
   // Studio II tools.
-  std::string active_tool_ = "training";
+  ui::Tool active_tool_ = ui::Tool::kTraining;
   ui::CoordinateSource source_;
   // Augmentation lab.
   ui::AugmentLabState aug_state_;

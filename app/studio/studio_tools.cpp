@@ -23,17 +23,17 @@ ui::Rgb8 rgb8(const std::array<uint8_t, 3>& c) { return {c[0], c[1], c[2]}; }
 
 }  // namespace
 
-bool StudioApp::tool_shown(const std::string& tool) const {
-  return options_.panel == "all" ? active_tool_ == tool : options_.panel == tool;
+bool StudioApp::tool_shown(ui::Tool tool) const {
+  return options_.panel.kind == ui::PanelChoice::Kind::kAll ? active_tool_ == tool : options_.panel.is(tool);
 }
 
 bool StudioApp::view3d_shown() const {
-  const std::string& p = options_.panel;
-  return p == "all" || p == "3d" || p == "ransac" || p == "inspector" || p == "live";
+  using Kind = ui::PanelChoice::Kind;
+  return options_.panel.kind == Kind::kAll || options_.panel.kind == Kind::k3d || options_.panel.tool_view();
 }
 
 void StudioApp::init_tools() {
-  active_tool_ = ui::is_tool_name(options_.panel) ? options_.panel : options_.tool;
+  active_tool_ = options_.panel.kind == ui::PanelChoice::Kind::kTool ? options_.panel.tool : options_.tool;
   source_ = options_.source;
   aug_state_.options = training_state_.options.augmentation;  // after --train-config (StudioApp's constructor)
   for (const std::string& setting : options_.aug_settings) {
@@ -57,7 +57,7 @@ void StudioApp::init_tools() {
       options_.export_figures.empty() ? default_cache_dir() / "studio" / "figures" : options_.export_figures;
   std::snprintf(inspector_state_.export_dir, sizeof inspector_state_.export_dir, "%s", figures.c_str());
   live_state_.realtime = options_.live == "realtime";
-  if (options_.panel == "live") {
+  if (options_.panel.is(ui::Tool::kLive)) {
     // The trajectories are the point of this view: the browsed frame's points start hidden (toggles above it).
     view3d_.settings.show_ground_truth = false;
     view3d_.settings.show_predicted = false;
@@ -106,8 +106,8 @@ void StudioApp::on_tool_frame_changed() {
 void StudioApp::update_tools() {
   const bool source_ready = source_.oracle || model_;
   if (source_.label() != ransac_source_) ransac_dirty_ = true;  // changed in another tool's editor
-  if (tool_shown("augment") && aug_dirty_ && frame_ && frame_->frame) request_augment_preview();
-  if (tool_shown("ransac") && ransac_dirty_ && scene_ && requested_frame_ && source_ready) request_ransac();
+  if (tool_shown(ui::Tool::kAugment) && aug_dirty_ && frame_ && frame_->frame) request_augment_preview();
+  if (tool_shown(ui::Tool::kRansac) && ransac_dirty_ && scene_ && requested_frame_ && source_ready) request_ransac();
   if (options_.evaluate && !eval_started_ && scene_ && source_ready) start_evaluation();
   if (!options_.live.empty() && !live_started_ && scene_ && source_ready) {
     test_sequences_.clear();
@@ -353,7 +353,7 @@ void StudioApp::drain_live() {
   // The 3D view follows at 10 Hz while playing, and once more when the run has ended.
   if ((any && now - live_lines_at_ > std::chrono::milliseconds(100)) || (!was_running && !live_done_)) {
     live_lines_at_ = now;
-    if (tool_shown("live")) refresh_lines();
+    if (tool_shown(ui::Tool::kLive)) refresh_lines();
   }
   if (!was_running && !live_done_) {
     live_done_ = true;
@@ -475,7 +475,7 @@ void StudioApp::take_tool_results() {
 }
 
 void StudioApp::add_tool_lines(ui::LineSet& lines, float depth) const {
-  if (tool_shown("ransac") && ransac_run_ && ransac_run_->error.empty()) {
+  if (tool_shown(ui::Tool::kRansac) && ransac_run_ && ransac_run_->error.empty()) {
     const ui::RansacRun& run = *ransac_run_;
     const SolverTrace& t = run.result.trace;
     std::vector<int> order;
@@ -505,7 +505,7 @@ void StudioApp::add_tool_lines(ui::LineSet& lines, float depth) const {
       ui::add_frustum(lines, run.result.world_from_cam, run.image_camera, depth, {255, 60, 60});
     ui::add_frustum(lines, run.world_from_cam_gt, run.image_camera, depth, {60, 235, 90});
   }
-  if (tool_shown("live") && !live_results_.empty()) {
+  if (tool_shown(ui::Tool::kLive) && !live_results_.empty()) {
     const int upto = std::clamp(live_state_.position, 0, static_cast<int>(live_results_.size()) - 1);
     std::vector<Eigen::Vector3f> truth, estimate;
     for (int p = 0; p <= upto; ++p) {
@@ -527,7 +527,7 @@ void StudioApp::add_tool_lines(ui::LineSet& lines, float depth) const {
         ui::add_frustum(lines, r->evaluation.world_from_cam_est, r->camera, depth, rgb8(ui::kLiveEstimateRgb));
     }
   }
-  if (tool_shown("inspector") && !inspector_state_.selected.empty())
+  if (tool_shown(ui::Tool::kInspector) && !inspector_state_.selected.empty())
     for (const ui::InspectorRow& r : inspector_rows_)
       if (r.id.name() == inspector_state_.selected && r.success && scene_)
         ui::add_frustum(lines, r.world_from_cam_est, scene_->full_camera(), depth, {255, 140, 0});
@@ -537,10 +537,10 @@ bool StudioApp::tools_ready() const {
   if (!scene_) return true;
   const bool model_pending = !options_.model_dir.empty() && !model_ && model_error_.empty();
   const bool source_ready = source_.oracle || model_;
-  if (tool_shown("augment") && frame_ && frame_->frame &&
+  if (tool_shown(ui::Tool::kAugment) && frame_ && frame_->frame &&
       (aug_dirty_ || !aug_preview_ || aug_preview_->request_id != aug_request_id_))
     return false;
-  if (tool_shown("ransac") && requested_frame_) {
+  if (tool_shown(ui::Tool::kRansac) && requested_frame_) {
     if (!source_.oracle && model_pending) return false;
     if (source_ready && (ransac_dirty_ || !ransac_run_ || ransac_run_->request_id != ransac_request_id_)) return false;
   }
@@ -559,25 +559,32 @@ bool StudioApp::tools_ready() const {
 
 std::string StudioApp::tools_waiting_for() const {
   std::string w;
-  if (tool_shown("augment") && aug_worker_.busy()) w += " augmentation-preview";
-  if (tool_shown("ransac") && ransac_worker_.busy()) w += " ransac";
+  if (tool_shown(ui::Tool::kAugment) && aug_worker_.busy()) w += " augmentation-preview";
+  if (tool_shown(ui::Tool::kRansac) && ransac_worker_.busy()) w += " ransac";
   if (eval_worker_.busy()) w += " evaluation";
   if (live_ && live_->running()) w += " live";
   return w;
 }
 
-void StudioApp::draw_tool(const std::string& tool) {
-  if (tool == "training") draw_training_tool();
-  if (tool == "augment") draw_augment_tool();
-  if (tool == "ransac") draw_ransac_tool();
-  if (tool == "inspector") draw_inspector_tool();
-  if (tool == "live") draw_live_tool();
+void StudioApp::draw_tool(ui::Tool tool) {
+  switch (tool) {
+    case ui::Tool::kTraining:
+      return draw_training_tool();
+    case ui::Tool::kAugment:
+      return draw_augment_tool();
+    case ui::Tool::kRansac:
+      return draw_ransac_tool();
+    case ui::Tool::kInspector:
+      return draw_inspector_tool();
+    case ui::Tool::kLive:
+      return draw_live_tool();
+  }
 }
 
 Json StudioApp::state_json() const {
   Json j;
-  j["panel"] = options_.panel;
-  j["tool"] = active_tool_;
+  j["panel"] = options_.panel.name();
+  j["tool"] = ui::tool_info(active_tool_).name;
   j["frame"] = requested_frame_ ? requested_frame_->name() : "";
   j["source"] = source_.label();
   {
