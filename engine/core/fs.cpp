@@ -13,20 +13,38 @@
 
 namespace scr {
 
-std::vector<uint8_t> read_file_bytes(const fs::path& path) {
+std::vector<uint8_t> read_file_bytes(const fs::path& path, size_t max_bytes) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::is_directory(status)) fail(path.string(), "is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path.string(), std::string("cannot open for reading (") + std::strerror(errno) + ")");
-  in.seekg(0, std::ios::end);
-  std::streamoff size = in.tellg();
-  if (size < 0) fail(path.string(), "cannot determine file size");
-  in.seekg(0);
-  std::vector<uint8_t> bytes(static_cast<size_t>(size));
-  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size)) fail(path.string(), "read failed");
+  auto too_large = [&] {
+    fail(path.string(), "larger than " + std::to_string(max_bytes >> 20) + " MiB: not a file this program reads");
+  };
+  std::vector<uint8_t> bytes;
+  if (fs::is_regular_file(status)) {  // its size up front: one read
+    const uintmax_t size = fs::file_size(path, ec);
+    if (!ec) {
+      if (size > max_bytes) too_large();
+      bytes.resize(static_cast<size_t>(size));
+      if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
+        fail(path.string(), "read failed (the file changed while it was read?)");
+      return bytes;
+    }
+  }
+  // A pipe, a device, /proc: read to the end, in chunks, with the same bound.
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    bytes.insert(bytes.end(), chunk, chunk + in.gcount());
+    if (bytes.size() > max_bytes) too_large();
+  }
+  if (in.bad()) fail(path.string(), "read failed");
   return bytes;
 }
 
-std::string read_file_text(const fs::path& path) {
-  std::vector<uint8_t> bytes = read_file_bytes(path);
+std::string read_file_text(const fs::path& path, size_t max_bytes) {
+  std::vector<uint8_t> bytes = read_file_bytes(path, max_bytes);
   return std::string(bytes.begin(), bytes.end());
 }
 

@@ -11,9 +11,12 @@ namespace scr {
 
 namespace fs = std::filesystem;
 
-// Reads the whole file; throws scr::Error("<path>: cannot open ...") if it is missing or unreadable.
-std::vector<uint8_t> read_file_bytes(const fs::path& path);
-std::string read_file_text(const fs::path& path);
+// The whole file. Errors name the file: missing or unreadable, a folder where a file belongs, or larger than
+// `max_bytes` (1 GiB: nothing scr reads is near it). Pipes and other non-regular files (/dev/fd/N, a process
+// substitution) are read to their end.
+constexpr size_t kMaxReadBytes = size_t{1} << 30;
+std::vector<uint8_t> read_file_bytes(const fs::path& path, size_t max_bytes = kMaxReadBytes);
+std::string read_file_text(const fs::path& path, size_t max_bytes = kMaxReadBytes);
 
 // Writes to "<path>.tmp-<pid>-<n>" (unique per call, so threads may race) then renames over `path`; creates
 // parent directories.

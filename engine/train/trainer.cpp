@@ -88,6 +88,10 @@ void TrainingSession::run(Job& job) {
   Model& model = start.model;
   torch::optim::Adam& adam = *start.adam;
   int64_t step = start.step;
+  if (step > total)
+    fail((out / "train_state.json").string(),
+         "the checkpoint is at step " + std::to_string(step) + ", past this run's " + std::to_string(total) +
+             " steps: ask for more (--steps) to go on, or train into a new folder");
   model.set_channels_last(o.channels_last);
   model.set_precision(o.precision);  // throws for bf16 on a CPU without it (the options' check cannot know)
   Model::Impl& impl = *model.impl();

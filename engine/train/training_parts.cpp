@@ -68,7 +68,10 @@ RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames
       fail(checkpoint.string(), std::string("cannot read optimiser state (corrupt?): ") +
                                     std::string(e.what_without_backtrace()).substr(0, 200));
     }
-    start.step = state.value("step", int64_t{0});
+    const Json saved_step = state.value("step", Json(0));
+    if (!saved_step.is_number_integer() || saved_step.get<int64_t>() < 0)
+      fail(state_file.string(), "step " + saved_step.dump() + " is not a non-negative integer (a damaged train state)");
+    start.step = saved_step.get<int64_t>();
     message("resumed from " + checkpoint.string() + " at step " + std::to_string(start.step));
     if (!request.init_model.empty()) message("init model " + request.init_model.string() + " ignored: resuming");
     // Where the weights started, kept across --resume.

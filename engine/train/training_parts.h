@@ -161,7 +161,8 @@ struct RunStart {
   std::string init_record;  // where the weights started (model.json's "init_model"; "" for a fresh network)
 };
 // Fresh (seeded, centred on the frames' mean coordinate), resumed from the request's out_dir (options that
-// change the architecture or the batch must match the checkpoint's) or started from init_model's weights.
+// change the architecture or the batch must match the checkpoint's; its step must be a non-negative integer)
+// or started from init_model's weights.
 // A new run truncates metrics.jsonl. Errors name the file.
 RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames, const MessageFn& message);
 

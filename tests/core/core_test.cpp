@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <atomic>
 #include <chrono>
+#include <fstream>
 #include <thread>
 
 #include "common/test_support.h"
@@ -115,6 +117,32 @@ TEST(core, json_file_errors_name_the_file) {
   Json j = {{"k", 3}};
   save_json_file(dir.path() / "ok.json", j);
   EXPECT_EQ(load_json_file(dir.path() / "ok.json")["k"], 3);
+}
+
+// A folder where a file belongs is an error naming it (it was "internal error: std::bad_alloc": tellg on a
+// folder gave LLONG_MAX); a pipe is read to its end; a file over the bound is refused, naming it.
+TEST(core, file_reads_refuse_folders_and_bound_their_size) {
+  test::TempDir dir;
+  fs::create_directories(dir.path() / "split.txt");
+  const std::string err = test::error_of([&] { read_file_text(dir.path() / "split.txt"); });
+  EXPECT_NE(err.find("split.txt"), std::string::npos) << err;
+  EXPECT_NE(err.find("is a folder"), std::string::npos) << err;
+  const std::string json_err = test::error_of([&] { load_json_file(dir.path() / "split.txt"); });
+  EXPECT_NE(json_err.find("is a folder"), std::string::npos) << json_err;
+  // A FIFO with a writer: read like a file.
+  const fs::path fifo = dir.path() / "config.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] {
+    std::ofstream out(fifo);
+    out << "{\"k\": 7}";
+  });
+  EXPECT_EQ(load_json_file(fifo)["k"], 7);
+  writer.join();
+  write_file_atomic(dir.path() / "big.bin", std::string(3000, 'x'));
+  const std::string big = test::error_of([&] { read_file_bytes(dir.path() / "big.bin", 2048); });
+  EXPECT_NE(big.find("big.bin"), std::string::npos) << big;
+  EXPECT_NE(big.find("larger than"), std::string::npos) << big;
+  EXPECT_EQ(read_file_bytes(dir.path() / "big.bin", 4096).size(), 3000u);
 }
 
 TEST(core, atomic_write_leaves_no_temporary_file) {

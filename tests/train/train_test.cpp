@@ -461,6 +461,36 @@ TEST(train, corrupt_or_mismatched_checkpoint_is_a_clear_error) {
   EXPECT_NE(ev.back().message.find("checkpoint.pt"), std::string::npos) << ev.back().message;
 }
 
+// A damaged step in train_state.json (issue 18: -100 crashed the loader with SIGSEGV; 1e15 "trained" in no
+// time) is an error naming the file, as is a step past the run's length.
+TEST(train, a_bad_step_in_the_train_state_is_a_clear_error) {
+  test::TempDir dir;
+  TrainRequest req;
+  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  req.options = tiny_options();
+  req.options.max_steps = 5;
+  req.options.checkpoint_every = 5;
+  req.out_dir = dir.path() / "model";
+  {
+    TrainingSession s(req);
+    ASSERT_EQ(run_session(s).back().kind, TrainEvent::Kind::kFinished);
+  }
+  const Json good = load_json_file(req.out_dir / "train_state.json");
+  for (const Json& step : {Json(-100), Json(1e15), Json("ten"), Json(2.5)}) {
+    Json state = good;
+    state["step"] = step;
+    save_json_file(req.out_dir / "train_state.json", state);
+    TrainRequest again = req;
+    again.resume = true;
+    again.options.max_steps = 10;
+    TrainingSession s(again);
+    auto ev = run_session(s);
+    ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFailed) << step.dump();
+    EXPECT_NE(ev.back().message.find("train_state.json"), std::string::npos)
+        << step.dump() << ": " << ev.back().message;
+  }
+}
+
 TEST(train, init_model_starts_from_its_weights_at_another_input_size) {
   test::TempDir dir;
   // The first model is trained on one scene; the second run starts from it on another scene (other seed) at
