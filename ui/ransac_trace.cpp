@@ -30,18 +30,6 @@ std::vector<Mark> marks_of(const PnpProblem& problem, size_t n, const Rigid3& ca
 
 }  // namespace
 
-OracleOptions oracle_options(const CoordinateSource& s, const SolverOptions& solver, uint64_t seed) {
-  OracleOptions o;
-  o.noise_px = s.noise_px;
-  o.noise_m = s.noise_m;
-  o.outlier_ratio = s.outlier_ratio;
-  o.outlier_mode = s.outlier_mode;
-  o.seed = seed;
-  o.solver = solver;
-  o.solver.trace = false;
-  return o;
-}
-
 void take_frame_run(RansacRun& run, FrameRun&& frame_run, const SolverOptions& solver) {
   run.solver = solver;
   run.correspondences = std::move(frame_run.correspondences);

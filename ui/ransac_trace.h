@@ -22,8 +22,7 @@ namespace scr::ui {
 // engine's source (eval/frame_pipeline.h), so a tool runs a frame as every other caller does.
 using CoordinateSource = scr::CoordinateSource;
 
-// The oracle options of a source (seed and solver as given), as `scr localize --oracle` builds them.
-OracleOptions oracle_options(const CoordinateSource& source, const SolverOptions& solver, uint64_t seed);
+// The oracle options of a source: scr::oracle_options (eval/oracle.h).
 
 // What a step of the player shows of one correspondence.
 enum class Mark : uint8_t { kUnusable = 0, kOutlier = 1, kInlier = 2 };

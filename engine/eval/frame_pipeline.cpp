@@ -22,9 +22,12 @@ uint64_t fnv1a(const std::string& text) {
 std::string CoordinateSource::label() const {
   if (!oracle) return "model";
   char buf[200];
-  std::snprintf(buf, sizeof buf, "ground truth, noise %g px%s, %g%% outliers (%s)", noise_px,
-                noise_m > 0 ? (", " + std::to_string(noise_m) + " m").c_str() : "", outlier_ratio * 100.0,
-                outlier_mode.c_str());
+  if (noise_m > 0)
+    std::snprintf(buf, sizeof buf, "ground truth, noise %g px, %g m, %g%% outliers (%s)", noise_px, noise_m,
+                  outlier_ratio * 100.0, outlier_mode.c_str());
+  else
+    std::snprintf(buf, sizeof buf, "ground truth, noise %g px, %g%% outliers (%s)", noise_px, outlier_ratio * 100.0,
+                  outlier_mode.c_str());
   return buf;
 }
 
@@ -82,11 +85,7 @@ FrameRun run_frame(const FrameInput& in, const CoordinateSource& source, const C
   for (const Correspondence& c : run.correspondences) run.usable += is_usable(c);
   run.planted.assign(run.correspondences.size(), 0);
   if (source.oracle) {
-    OracleOptions o;
-    o.noise_px = source.noise_px;
-    o.noise_m = source.noise_m;
-    o.outlier_ratio = source.outlier_ratio;
-    o.outlier_mode = source.outlier_mode;
+    const OracleOptions o = oracle_options(source, solver, seed);
     std::vector<Eigen::Vector3d> before;
     for (const Correspondence& c : run.correspondences) before.push_back(c.p_world);
     run.outliers = perturb_correspondences(run.correspondences, o, run.seeds.noise);

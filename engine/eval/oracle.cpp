@@ -27,6 +27,18 @@ CoordinateSource OracleOptions::source() const {
   return s;
 }
 
+OracleOptions oracle_options(const CoordinateSource& s, const SolverOptions& solver, uint64_t seed) {
+  OracleOptions o;
+  o.noise_px = s.noise_px;
+  o.noise_m = s.noise_m;
+  o.outlier_ratio = s.outlier_ratio;
+  o.outlier_mode = s.outlier_mode;
+  o.seed = seed;
+  o.solver = solver;
+  o.solver.trace = false;
+  return o;
+}
+
 std::vector<FrameEvaluation> OracleRun::evaluations() const {
   std::vector<FrameEvaluation> out;
   for (const OracleFrame& f : frames) out.push_back(f.evaluation);

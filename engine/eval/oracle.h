@@ -32,6 +32,9 @@ struct OracleOptions {
   void check() const;
   CoordinateSource source() const;  // the ground-truth source with these noise and outlier settings
 };
+// The other way: the oracle options of a ground-truth source, with `solver` (its trace off) and base `seed`,
+// as `scr localize --oracle` builds them.
+OracleOptions oracle_options(const CoordinateSource& source, const SolverOptions& solver, uint64_t seed);
 
 struct OracleFrame {
   FrameEvaluation evaluation;

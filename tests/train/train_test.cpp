@@ -72,6 +72,20 @@ TrainRequest tiny_fit_request(const fs::path& scene, const fs::path& out_dir) {
   return req;
 }
 
+// A 5-step run into `out_dir`, finished, with its checkpoint: the start of the bad-checkpoint tests.
+TrainRequest finished_five_step_run(const fs::path& out_dir) {
+  TrainRequest req;
+  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  req.options = tiny_options();
+  req.options.max_steps = 5;
+  req.options.checkpoint_every = 5;
+  req.out_dir = out_dir;
+  TrainingSession s(req);
+  auto events = run_session(s);
+  EXPECT_EQ(events.back().kind, TrainEvent::Kind::kFinished) << events.back().message;
+  return req;
+}
+
 std::vector<std::string> metric_lines(const fs::path& dir) {
   std::ifstream in(dir / "metrics.jsonl");
   std::vector<std::string> lines;
@@ -429,16 +443,8 @@ TEST(train, stop_writes_a_checkpoint) {
 
 TEST(train, corrupt_or_mismatched_checkpoint_is_a_clear_error) {
   test::TempDir dir;
-  TrainRequest req;
-  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
-  req.options = tiny_options();
-  req.options.max_steps = 5;
-  req.options.checkpoint_every = 5;
-  req.out_dir = dir.path() / "model";
-  {
-    TrainingSession s(req);
-    ASSERT_EQ(run_session(s).back().kind, TrainEvent::Kind::kFinished);
-  }
+  const TrainRequest req = finished_five_step_run(dir.path() / "model");
+  ASSERT_TRUE(fs::exists(req.out_dir / "train_state.json"));
   // Another width than the checkpoint's.
   TrainRequest other = req;
   other.resume = true;
@@ -465,16 +471,8 @@ TEST(train, corrupt_or_mismatched_checkpoint_is_a_clear_error) {
 // time) is an error naming the file, as is a step past the run's length.
 TEST(train, a_bad_step_in_the_train_state_is_a_clear_error) {
   test::TempDir dir;
-  TrainRequest req;
-  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
-  req.options = tiny_options();
-  req.options.max_steps = 5;
-  req.options.checkpoint_every = 5;
-  req.out_dir = dir.path() / "model";
-  {
-    TrainingSession s(req);
-    ASSERT_EQ(run_session(s).back().kind, TrainEvent::Kind::kFinished);
-  }
+  const TrainRequest req = finished_five_step_run(dir.path() / "model");
+  ASSERT_TRUE(fs::exists(req.out_dir / "train_state.json"));
   const Json good = load_json_file(req.out_dir / "train_state.json");
   for (const Json& step : {Json(-100), Json(1e15), Json("ten"), Json(2.5)}) {
     Json state = good;
