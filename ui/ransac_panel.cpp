@@ -18,17 +18,16 @@ ImU32 heat(float t) {
   return IM_COL32(c[0], c[1], c[2], 255);
 }
 
-bool edit_solver(RansacPlayerState& st) {
+bool edit_solver(SolverOptions& o, uint64_t& base_seed) {
   bool changed = false;
-  SolverOptions& o = st.solver;
   ImGui::PushItemWidth(90);
   changed |= ImGui::InputInt("K hypotheses", &o.hypotheses, 16, 64);
   ImGui::SameLine();
   changed |= ImGui::InputDouble("tau px", &o.inlier_threshold_px, 1, 5, "%.3g");
   ImGui::SameLine();
-  int seed = static_cast<int>(st.seed);
+  int seed = static_cast<int>(base_seed);
   if (ImGui::InputInt("seed", &seed)) {
-    st.seed = static_cast<uint64_t>(std::max(0, seed));
+    base_seed = static_cast<uint64_t>(std::max(0, seed));
     changed = true;
   }
   changed |= ImGui::InputInt("R steps", &o.refinement_steps);
@@ -244,10 +243,10 @@ bool draw_source_editor(CoordinateSource& s, bool has_model) {
 }
 
 RansacPlayerAction draw_ransac_player(const RansacPlayerView& view, RansacPlayerState& st, CoordinateSource& source,
-                                      RansacDrawn* drawn) {
+                                      SolverOptions& solver, uint64_t& seed, RansacDrawn* drawn) {
   RansacPlayerAction a;
   a.rerun |= draw_source_editor(source, view.has_model);
-  a.rerun |= edit_solver(st);
+  a.rerun |= edit_solver(solver, seed);
   const RansacRun* run = view.run;
   if (!run || !run->error.empty()) {
     if (view.busy) ImGui::TextDisabled("running the solver ...");

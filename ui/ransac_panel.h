@@ -25,10 +25,9 @@ inline constexpr std::array<uint8_t, 3> kWinnerRgb{255, 0, 255};
 // The tools' shared source editor: model or ground truth (noise px, outlier share, mode). True when changed.
 bool draw_source_editor(CoordinateSource& source, bool has_model);
 
+// The player's own fields; the solver options and seed it edits are the Studio's shared ones (every tool's).
 struct RansacPlayerState {
-  SolverOptions solver;  // the player's copy: K, tau, R, P, Q
-  uint64_t seed = 1;     // base seed (frame i's seeds: ransac_trace.h)
-  int step = 0;          // the step shown (player_step)
+  int step = 0;  // the step shown (player_step)
   bool playing = false;
   float steps_per_s = 12.0f;
   int frustums = 32;        // hypothesis frustums in the 3D view: the best this many (plus the shown one)
@@ -57,7 +56,8 @@ struct RansacDrawn {
   int inliers_drawn = 0, outliers_drawn = 0;
 };
 
+// Edits `source`, `solver` (K, tau, R, P, Q) and `seed` (the base seed; a frame's seeds: eval/frame_pipeline.h).
 RansacPlayerAction draw_ransac_player(const RansacPlayerView& view, RansacPlayerState& state, CoordinateSource& source,
-                                      RansacDrawn* drawn = nullptr);
+                                      SolverOptions& solver, uint64_t& seed, RansacDrawn* drawn = nullptr);
 
 }  // namespace scr::ui

@@ -133,14 +133,14 @@ void apply_event(TrainingHistory& h, const TrainEvent& e) {
   }
 }
 
-TrainingAction draw_training_panel(const TrainingView& view, TrainingPanelState& st) {
+TrainingAction draw_training_panel(const TrainingView& view, TrainOptions& options, TrainingPanelState& st) {
   TrainingAction a;
   const TrainingHistory& h = *view.history;
   // Always visible: preset, the run's buttons, progress.
   ImGui::BeginDisabled(view.running);
   ImGui::SetNextItemWidth(90);
   if (ImGui::Combo("preset", &st.preset, "paper\0cpu\0"))
-    st.options = TrainOptions::preset_options(st.preset == 0 ? "paper" : "cpu");
+    options = TrainOptions::preset_options(st.preset == 0 ? "paper" : "cpu");
   ImGui::EndDisabled();
   ImGui::SameLine();
   ImGui::BeginDisabled(view.running || !view.has_scene);
@@ -219,7 +219,7 @@ TrainingAction draw_training_panel(const TrainingView& view, TrainingPanelState&
   if (ImGui::BeginTabItem("Options")) {
     ImGui::BeginDisabled(view.running);
     ImGui::TextDisabled("The panel's copy of the training options: Start uses it.");
-    if (edit_options(st.options)) st.options.preset = "custom";
+    if (edit_options(options)) options.preset = "custom";
     ImGui::SetNextItemWidth(-100);
     ImGui::InputText("model folder", st.out_dir, sizeof st.out_dir);
     ImGui::Checkbox("resume from its checkpoint", &st.resume);
@@ -243,7 +243,7 @@ TrainingAction draw_training_panel(const TrainingView& view, TrainingPanelState&
     ImGui::TextWrapped(
         "The run writes a checkpoint into its model folder every %d steps and on Stop. Save a copy of "
         "the latest one to:",
-        st.options.checkpoint_every);
+        options.checkpoint_every);
     ImGui::SetNextItemWidth(-110);
     ImGui::InputText("##copydir", st.copy_dir, sizeof st.copy_dir);
     ImGui::SameLine();

@@ -28,8 +28,9 @@ struct TrainingHistory {
 
 void apply_event(TrainingHistory& history, const TrainEvent& event);
 
+// The training tab's own fields; the options it edits are the Studio's shared copy (draw_training_panel's
+// `options`), which the augmentation lab writes too.
 struct TrainingPanelState {
-  TrainOptions options = TrainOptions::preset_options("cpu");
   int preset = 1;             // 0 paper, 1 cpu (the combo's index)
   char out_dir[1024] = {};    // the model folder the run writes
   bool resume = false;        // continue from out_dir's checkpoint
@@ -54,6 +55,6 @@ struct TrainingAction {
   bool show_snapshot_frame = false;            // browse to the snapshot's frame
 };
 
-TrainingAction draw_training_panel(const TrainingView& view, TrainingPanelState& state);
+TrainingAction draw_training_panel(const TrainingView& view, TrainOptions& options, TrainingPanelState& state);
 
 }  // namespace scr::ui

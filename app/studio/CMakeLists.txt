@@ -2,6 +2,11 @@
 if(NOT SCR_WITH_TORCH)
   return()
 endif()
-add_executable(scr-studio main.cpp studio_app.cpp studio_tools.cpp bench.cpp)
+# The app (composition, shared panels), then one file per tool (tools/, listed in tools/make_tool.cpp).
+add_executable(
+  scr-studio main.cpp studio_app.cpp studio_panels.cpp bench.cpp
+  tools/make_tool.cpp tools/training_tool.cpp tools/augment_tool.cpp tools/ransac_tool.cpp tools/inspector_tool.cpp
+  tools/live_tool.cpp)
+target_include_directories(scr-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scr-studio PRIVATE scr::ui scr_warnings)
 set_target_properties(scr-studio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
