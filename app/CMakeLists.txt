@@ -1,3 +1,4 @@
+add_subdirectory(common)
 add_subdirectory(scr)
 if(SCR_BUILD_GUI)
   add_subdirectory(studio)

@@ -15,27 +15,32 @@ namespace scr::ui {
 const std::vector<AugmentSlider>& augment_sliders() {
   static const std::vector<AugmentSlider> sliders = [] {
     const AugmentOptions paper;
-    using O = AugmentOptions;
+    // Each slider's member comes from the registry by its key, so key and field cannot disagree.
+    auto field = [](const char* key) {
+      const OptionField<AugmentOptions>* f = find_field(augment_option_fields(), key);
+      if (!f || f->type != FieldType::kDouble) throw std::logic_error(std::string("no augmentation option ") + key);
+      return f->double_field;
+    };
     return std::vector<AugmentSlider>{
-        {"translation_x_max", "2D shift x (width)", "2D", &O::translation_x_max, 0.0, 0.5, paper.translation_x_max,
+        {"translation_x_max", "2D shift x (width)", "2D", field("translation_x_max"), 0.0, 0.5, paper.translation_x_max,
          "+-%.2f"},
-        {"translation_y_max", "2D shift y (height)", "2D", &O::translation_y_max, 0.0, 0.5, paper.translation_y_max,
-         "+-%.2f"},
-        {"rotation_max_deg", "2D rotation (deg)", "2D", &O::rotation_max_deg, 0.0, 180.0, paper.rotation_max_deg,
+        {"translation_y_max", "2D shift y (height)", "2D", field("translation_y_max"), 0.0, 0.5,
+         paper.translation_y_max, "+-%.2f"},
+        {"rotation_max_deg", "2D rotation (deg)", "2D", field("rotation_max_deg"), 0.0, 180.0, paper.rotation_max_deg,
          "+-%.0f"},
-        {"scale_min", "2D scale min", "2D", &O::scale_min, 0.2, 3.0, paper.scale_min, "%.2f"},
-        {"scale_max", "2D scale max", "2D", &O::scale_max, 0.2, 3.0, paper.scale_max, "%.2f"},
-        {"subpixel_depth_ratio", "2D sub-pixel ratio", "2D", &O::subpixel_depth_ratio, 0.0, 0.2,
+        {"scale_min", "2D scale min", "2D", field("scale_min"), 0.2, 3.0, paper.scale_min, "%.2f"},
+        {"scale_max", "2D scale max", "2D", field("scale_max"), 0.2, 3.0, paper.scale_max, "%.2f"},
+        {"subpixel_depth_ratio", "2D sub-pixel ratio", "2D", field("subpixel_depth_ratio"), 0.0, 0.2,
          paper.subpixel_depth_ratio, "%.2f"},
-        {"angle_min_deg", "3D angle min (deg)", "3D", &O::angle_min_deg, 0.0, 180.0, paper.angle_min_deg, "%.0f"},
-        {"angle_max_deg", "3D angle max (deg)", "3D", &O::angle_max_deg, 0.0, 180.0, paper.angle_max_deg, "%.0f"},
-        {"translation_min_m", "3D shift min (m)", "3D", &O::translation_min_m, 0.0, 1.0, paper.translation_min_m,
+        {"angle_min_deg", "3D angle min (deg)", "3D", field("angle_min_deg"), 0.0, 180.0, paper.angle_min_deg, "%.0f"},
+        {"angle_max_deg", "3D angle max (deg)", "3D", field("angle_max_deg"), 0.0, 180.0, paper.angle_max_deg, "%.0f"},
+        {"translation_min_m", "3D shift min (m)", "3D", field("translation_min_m"), 0.0, 1.0, paper.translation_min_m,
          "%.3f"},
-        {"translation_max_m", "3D shift max (m)", "3D", &O::translation_max_m, 0.0, 1.0, paper.translation_max_m,
+        {"translation_max_m", "3D shift max (m)", "3D", field("translation_max_m"), 0.0, 1.0, paper.translation_max_m,
          "%.3f"},
-        {"p_2d", "share 2D", "mix", &O::p_2d, 0.0, 1.0, paper.p_2d, "%.2f"},
-        {"p_3d", "share 3D", "mix", &O::p_3d, 0.0, 1.0, paper.p_3d, "%.2f"},
-        {"p_original", "share original", "mix", &O::p_original, 0.0, 1.0, paper.p_original, "%.2f"},
+        {"p_2d", "share 2D", "mix", field("p_2d"), 0.0, 1.0, paper.p_2d, "%.2f"},
+        {"p_3d", "share 3D", "mix", field("p_3d"), 0.0, 1.0, paper.p_3d, "%.2f"},
+        {"p_original", "share original", "mix", field("p_original"), 0.0, 1.0, paper.p_original, "%.2f"},
     };
   }();
   return sliders;
@@ -43,7 +48,11 @@ const std::vector<AugmentSlider>& augment_sliders() {
 
 void set_augment_option(AugmentOptions& options, const std::string& key, double value) {
   Json j = options.to_json();
-  if (!j.contains(key)) throw Error("augmentation option '" + key + "' does not exist");
+  if (!find_field(augment_option_fields(), key)) {
+    std::string keys;
+    for (const auto& f : augment_option_fields()) keys += (keys.empty() ? "" : ", ") + std::string(f.key);
+    throw Error("augmentation option '" + key + "' does not exist (one of " + keys + ")");
+  }
   j[key] = value;
   // A range's other end follows when the new value passes it (as the lab's sliders do).
   static const std::pair<const char*, const char*> kRanges[] = {

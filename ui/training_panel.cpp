@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "option_editor.h"
 #include "plot.h"
 
 namespace scr::ui {
@@ -27,57 +28,20 @@ void push_message(TrainingHistory& h, const std::string& m) {
   while (h.messages.size() > 50) h.messages.pop_front();
 }
 
-// The option fields a user changes most; anything else comes with the preset (or a --train-config file).
+// The option fields a user changes most (from the registry: the keys, ranges and help of the configs and of
+// scr train's flags); anything else comes with the preset (or a --train-config file).
 bool edit_options(TrainOptions& o) {
-  bool changed = false;
-  ImGui::PushItemWidth(110);
-  changed |= ImGui::InputDouble("width x", &o.width, 0.05, 0.25, "%.3g");
-  ImGui::SameLine();
-  changed |= ImGui::InputInt("batch", &o.batch_size);
-  changed |= ImGui::InputInt("input w", &o.input_width, 16, 64);
-  ImGui::SameLine();
-  changed |= ImGui::InputInt("input h", &o.input_height, 16, 64);
-  changed |= ImGui::InputDouble("learning rate", &o.learning_rate, 0, 0, "%.2e");
-  ImGui::SameLine();
-  int schedule = o.schedule == "cosine" ? 1 : 0;
-  if (ImGui::Combo("schedule", &schedule, "step\0cosine\0")) {
-    o.schedule = schedule == 1 ? "cosine" : "step";
-    changed = true;
-  }
-  changed |= ImGui::InputInt("max steps", &o.max_steps, 100, 1000);
-  ImGui::SameLine();
-  changed |= ImGui::InputDouble("epochs", &o.epochs, 0, 0, "%.4g");
-  changed |= ImGui::InputInt("validate every", &o.validate_every, 50, 500);
-  ImGui::SameLine();
-  changed |= ImGui::InputInt("val frames", &o.validation_frames);
-  changed |= ImGui::InputInt("log every", &o.log_every);
-  ImGui::SameLine();
-  changed |= ImGui::InputInt("checkpoint every", &o.checkpoint_every, 50, 500);
-  changed |= ImGui::InputInt("workers", &o.workers);
-  ImGui::SameLine();
-  changed |= ImGui::InputInt("torch threads", &o.torch_threads);
-  ImGui::SameLine();
-  changed |= ImGui::InputInt("replicas", &o.replicas);
-  changed |= ImGui::Checkbox("augment", &o.augment);
-  ImGui::SameLine();
-  int device = o.device == "cpu" ? 1 : o.device == "cuda" ? 2 : 0;
-  ImGui::SetNextItemWidth(90);
-  if (ImGui::Combo("device", &device, "auto\0cpu\0cuda\0")) {
-    o.device = device == 1 ? "cpu" : device == 2 ? "cuda" : "auto";
-    changed = true;
-  }
-  ImGui::SameLine();
-  int precision = o.precision == "fp32" ? 1 : o.precision == "bf16" ? 2 : 0;
-  ImGui::SetNextItemWidth(90);
-  if (ImGui::Combo("precision", &precision, "auto\0fp32\0bf16\0")) {
-    o.precision = precision == 1 ? "fp32" : precision == 2 ? "bf16" : "auto";
-    changed = true;
-  }
-  changed |= ImGui::InputInt("levels", &o.levels);
-  ImGui::SameLine();
-  changed |= ImGui::InputDouble("loss clamp m", &o.loss_clamp_m, 0, 0, "%.3g");
-  ImGui::PopItemWidth();
-  return changed;
+  return edit_fields(train_option_fields(),
+                     {{"width", "batch_size"},
+                      {"input_width", "input_height"},
+                      {"learning_rate", "schedule"},
+                      {"max_steps", "epochs"},
+                      {"validate_every", "validation_frames"},
+                      {"log_every", "checkpoint_every"},
+                      {"workers", "torch_threads", "replicas"},
+                      {"augment", "device", "precision"},
+                      {"levels", "loss_clamp_m"}},
+                     o, 90.0f);
 }
 
 }  // namespace

@@ -8,7 +8,7 @@ add_executable(scr main.cpp cli.cpp ${SCR_COMMAND_SOURCES})
 target_include_directories(scr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # scr links every engine module (the list grows as scr_add_module is called).
 get_property(SCR_ALL_MODULES GLOBAL PROPERTY SCR_ENGINE_MODULES)
-target_link_libraries(scr PRIVATE ${SCR_ALL_MODULES} scr_warnings)
+target_link_libraries(scr PRIVATE ${SCR_ALL_MODULES} scr_app_args scr_warnings)
 if(SCR_WITH_TORCH)
   target_compile_definitions(scr PRIVATE SCR_HAVE_TORCH)
 endif()

@@ -41,32 +41,13 @@ int cmd_train(int argc, char** argv) {
       .option("init", "MODEL_DIR",
               "start a new run from this model's weights, BatchNorm statistics and scene centre (same width and "
               "BatchNorm; the input size may differ; ignored by --resume once a checkpoint exists)")
-      .option("device", "NAME", "cpu | cuda | auto (cuda when available); over the config's 'device'", "auto")
-      .option("steps", "N", "run length in steps (overrides epochs)")
-      .option("epochs", "N", "run length in epochs")
-      .option("batch", "N", "batch size")
-      .option("lr", "X", "initial learning rate")
-      .option("width", "X", "network width multiplier (1 = the paper's)")
-      .option("input", "WxH", "network input resolution")
-      .option("batch-norm", "0|1", "BatchNorm after each layer (not in the paper)")
-      .option("ray-angle-weight", "X",
-              "add X times the mean ray angle error (pixels of each sample's image) to the loss (metres per pixel; 0 = "
-              "eq. 1 only, the paper's; docs/training.md)")
-      .option("loss-clamp", "M",
-              "soft clamp of eq. 1: a pixel's error d counts as d up to M metres and as sqrt(M d) beyond, so gross "
-              "errors pull less (0 = eq. 1, the paper's)")
-      .option("precision", "NAME",
-              "fp32 | bf16 | auto: bf16 = autocast (bf16 convolutions, float32 weights, Adam state, loss and output "
-              "layer); auto = bf16 where the CPU reports avx512_bf16 or amx_bf16, fp32 elsewhere and on cuda")
-      .option("levels", "N", "encoder-decoder levels, 1-7 (7 = the paper's Table 1; fewer leave the deepest out)")
-      .option("workers", "N", "data / augmentation threads")
-      .option("threads", "N", "LibTorch intra-op threads (0 = default)")
-      .option("replicas", "N", "CPU data parallel: network copies, one thread each, sharing the batch (1 = none)")
-      .option("validate-every", "N", "steps between validations")
-      .option("seed", "N", "seed for initialisation, frame order and augmentation")
+      .option("input", "WxH", "network input resolution (both of --input-width and --input-height)")
       .flag("print-config",
             "print the training options the preset, --config and flags resolve to (JSON, as --config reads it and "
             "model.json saves it) and exit; needs no --scene or --out");
+  args.section("training options (each a key of the config and of model.json's 'train'; over the preset and --config)");
+  add_field_flags(args, train_option_fields());
+  args.section("scene options");
   add_scene_options(args, false);
   char note[512];
   std::snprintf(note, sizeof note,
@@ -81,23 +62,10 @@ int cmd_train(int argc, char** argv) {
   TrainOptions o = TrainOptions::preset_options(args.get("preset"));
   if (!args.get("config").empty()) o.merge_json(load_json_file(args.get("config")), args.get("config"));
   if (args.has("no-augment")) o.augment = false;
-  if (args.has("device")) o.device = args.get("device");
-  if (args.has("steps")) o.max_steps = args.get_int("steps");
-  if (args.has("epochs")) o.epochs = args.get_double("epochs"), o.max_steps = 0;
-  if (args.has("batch")) o.batch_size = args.get_int("batch");
-  if (args.has("lr")) o.learning_rate = args.get_double("lr");
-  if (args.has("width")) o.width = args.get_double("width");
-  if (args.has("batch-norm")) o.batch_norm = args.get_int("batch-norm") != 0;
-  if (args.has("ray-angle-weight")) o.ray_angle_weight = args.get_double("ray-angle-weight");
-  if (args.has("loss-clamp")) o.loss_clamp_m = args.get_double("loss-clamp");
-  if (args.has("precision")) o.precision = args.get("precision");
-  if (args.has("levels")) o.levels = args.get_int("levels");
+  if (args.has("steps") && args.has("epochs")) throw UsageError("--steps and --epochs: give one of them");
+  apply_field_flags(args, train_option_fields(), o);
+  if (args.has("epochs")) o.max_steps = 0;  // the run length in epochs
   if (args.has("input")) std::tie(o.input_width, o.input_height) = args.get_size("input");
-  if (args.has("workers")) o.workers = args.get_int("workers");
-  if (args.has("threads")) o.torch_threads = args.get_int("threads");
-  if (args.has("replicas")) o.replicas = args.get_int("replicas");
-  if (args.has("validate-every")) o.validate_every = args.get_int("validate-every");
-  if (args.has("seed")) o.seed = args.get_u64("seed");
   o.check();
   if (args.has("print-config")) {
     std::printf("%s\n", o.to_json().dump(2).c_str());

@@ -18,17 +18,18 @@
 namespace scr::studio {
 
 struct StudioOptions {
-  std::string scene_dir;          // --scene
-  std::string model_dir;          // --model
-  ui::PanelChoice panel;          // --panel: what the window shows (all | scene | images | 3d | a tool)
-  bool screenshot = false;        // a screenshot or bench run: no ini file, wait for everything
-  bool train = false;             // --train: start training at once
-  fs::path train_config;          // --train-config F.json, merged into the cpu preset
-  int train_steps = 0;            // --train-steps N (max_steps)
-  fs::path train_out;             // --train-out DIR (default: <cache>/studio/<scene>-model)
-  int64_t point_budget = 300000;  // --points N
-  std::string device = "auto";    // --device for models
-  fs::path recent_file;           // default: $XDG_CONFIG_HOME/scr/recent.json
+  std::string scene_dir;                    // --scene
+  std::string model_dir;                    // --model
+  ui::PanelChoice panel;                    // --panel: what the window shows (all | scene | images | 3d | a tool)
+  bool screenshot = false;                  // a screenshot or bench run: no ini file, wait for everything
+  bool train = false;                       // --train: start training at once
+  fs::path train_config;                    // --train-config F.json, merged into the cpu preset
+  int train_steps = 0;                      // --train-steps N (max_steps; 0: the preset's)
+  std::vector<std::string> train_settings;  // --train-set KEY=VALUE, in order, over the preset and --train-config
+  fs::path train_out;                       // --train-out DIR (default: <cache>/studio/<scene>-model)
+  int64_t point_budget = 300000;            // --points N
+  std::string device = "auto";              // --device for models
+  fs::path recent_file;                     // default: $XDG_CONFIG_HOME/scr/recent.json
   // Start-up state of the tools (the screenshot tests set it; the user sets it in the panels).
   ui::Tool tool = ui::Tool::kTraining;  // --tool: the Tools window's tab in the full layout (--panel TOOL implies it)
   std::string frame;                    // --frame ID: browse this frame first
@@ -45,7 +46,7 @@ struct StudioOptions {
   SolverOptions solver;         // --solver KEY=VALUE: every tool's solver options
   uint64_t solver_seed = 1;     // --solver seed=N
   ui::CoordinateSource source;  // --oracle NOISE_PX[,OUTLIERS]: ground truth instead of the model
-  int ransac_step = -1;         // --ransac-step N (-1: the first)
+  int ransac_step = 0;          // --ransac-step N
   bool evaluate = false;        // --evaluate: evaluate the test split at once
   int inspect_row = -1;         // --inspect-row N: sort worst first, open row N
   fs::path export_figures;      // --export-figures DIR: write Figure 3/4 once evaluated

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "core/json_io.h"
+#include "core/option_fields.h"
 #include "core/rng.h"
 #include "data/frame.h"
 #include "geometry/rigid.h"
@@ -62,6 +63,10 @@ struct AugmentOptions {
   // Missing keys keep their defaults; an unknown key is an error naming it; `where` names the file.
   static AugmentOptions from_json(const Json& json, const std::string& where = "augment options");
 };
+
+// Every field of AugmentOptions: config key, unit, range, help (to_json, from_json, check(), scr-studio's
+// --aug KEY=VALUE and the augmentation lab's sliders use it).
+const std::vector<OptionField<AugmentOptions>>& augment_option_fields();
 
 // 2D parameters. Pixel-centre coordinates (pixel (0, 0) covers [-0.5, 0.5]^2), x right, y down; the image
 // centre is c = ((W - 1) / 2, (H - 1) / 2). Forward map, source pixel p to output pixel:

@@ -39,79 +39,60 @@ AugmentMode augment_mode_from_string(const std::string& text) {
   fail("augment mode", "'" + text + "' is not one of 2d, 3d, original");
 }
 
+const std::vector<OptionField<AugmentOptions>>& augment_option_fields() {
+  using A = AugmentOptions;
+  static const std::vector<OptionField<A>> fields = {
+      number_field<A>("translation_x_max", "", "", 0.0, 1.0, &A::translation_x_max,
+                      "2D: t_x uniform in [-this, this] times the image width"),
+      number_field<A>("translation_y_max", "", "", 0.0, 1.0, &A::translation_y_max,
+                      "2D: t_y uniform in [-this, this] times the image height"),
+      number_field<A>("rotation_max_deg", "", "deg", 0.0, 180.0, &A::rotation_max_deg,
+                      "2D: in-plane rotation uniform in [-this, this]"),
+      number_field<A>("scale_min", "", "", 0.05, 20.0, &A::scale_min, "2D: scale uniform in [scale_min, scale_max]"),
+      number_field<A>("scale_max", "", "", 0.05, 20.0, &A::scale_max, "2D: scale uniform in [scale_min, scale_max]"),
+      number_field<A>("angle_min_deg", "", "deg", 0.0, 180.0, &A::angle_min_deg,
+                      "3D: rotation angle uniform in [min, max]"),
+      number_field<A>("angle_max_deg", "", "deg", 0.0, 180.0, &A::angle_max_deg,
+                      "3D: rotation angle uniform in [min, max]"),
+      number_field<A>("translation_min_m", "", "m", 0.0, 10.0, &A::translation_min_m,
+                      "3D: translation length uniform in [min, max]"),
+      number_field<A>("translation_max_m", "", "m", 0.0, 10.0, &A::translation_max_m,
+                      "3D: translation length uniform in [min, max] (paper 0.2)"),
+      number_field<A>("p_2d", "", "", 0.0, 1.0, &A::p_2d, "share of 2D samples (the three shares sum to 1)"),
+      number_field<A>("p_3d", "", "", 0.0, 1.0, &A::p_3d, "share of 3D samples"),
+      number_field<A>("p_original", "", "", 0.0, 1.0, &A::p_original, "share of unchanged samples"),
+      number_field<A>("near_m", "", "m", 1e-6, 100.0, &A::near_m, "3D: points nearer than this are dropped"),
+      number_field<A>("splat_max_radius_px", "", "px", 0.0, 32.0, &A::splat_max_radius_px,
+                      "3D: cap on a point's splat half-extent (0: no hole closing)"),
+      number_field<A>("splat_depth_ratio", "", "", 0.0, 10.0, &A::splat_depth_ratio,
+                      "3D: depths differing by more than this fraction are different surfaces"),
+      number_field<A>("subpixel_depth_ratio", "", "", 0.0, 10.0, &A::subpixel_depth_ratio,
+                      "2D: labels on the sampled ray where the four source depths agree within this fraction (0: "
+                      "nearest pixel)"),
+  };
+  return fields;
+}
+
 void AugmentOptions::check() const {
-  check_range("translation_x_max", translation_x_max, 0.0, 1.0);
-  check_range("translation_y_max", translation_y_max, 0.0, 1.0);
-  check_range("rotation_max_deg", rotation_max_deg, 0.0, 180.0);
-  check_range("scale_min", scale_min, 0.05, 20.0);
-  check_range("scale_max", scale_max, 0.05, 20.0);
+  fields_check(augment_option_fields(), *this);  // each field's range
   check_that(scale_min <= scale_max, "scale_min", "must be <= scale_max");
-  check_range("angle_min_deg", angle_min_deg, 0.0, 180.0);
-  check_range("angle_max_deg", angle_max_deg, 0.0, 180.0);
   check_that(angle_min_deg <= angle_max_deg, "angle_min_deg", "must be <= angle_max_deg");
-  check_range("translation_min_m", translation_min_m, 0.0, 10.0);
-  check_range("translation_max_m", translation_max_m, 0.0, 10.0);
   check_that(translation_min_m <= translation_max_m, "translation_min_m", "must be <= translation_max_m");
-  check_range("p_2d", p_2d, 0.0, 1.0);
-  check_range("p_3d", p_3d, 0.0, 1.0);
-  check_range("p_original", p_original, 0.0, 1.0);
   check_that(std::abs(p_2d + p_3d + p_original - 1.0) <= 1e-6, "p_2d + p_3d + p_original", "must sum to 1");
-  check_range("near_m", near_m, 1e-6, 100.0);
-  check_range("splat_max_radius_px", splat_max_radius_px, 0.0, 32.0);
-  check_range("splat_depth_ratio", splat_depth_ratio, 0.0, 10.0);
-  check_range("subpixel_depth_ratio", subpixel_depth_ratio, 0.0, 10.0);
 }
 
 namespace {
-
-// The options' JSON keys and fields, in one table so to_json and from_json cannot disagree.
-struct OptionField {
-  const char* key;
-  double AugmentOptions::*field;
-};
-constexpr OptionField kOptionFields[] = {
-    {"translation_x_max", &AugmentOptions::translation_x_max},
-    {"translation_y_max", &AugmentOptions::translation_y_max},
-    {"rotation_max_deg", &AugmentOptions::rotation_max_deg},
-    {"scale_min", &AugmentOptions::scale_min},
-    {"scale_max", &AugmentOptions::scale_max},
-    {"angle_min_deg", &AugmentOptions::angle_min_deg},
-    {"angle_max_deg", &AugmentOptions::angle_max_deg},
-    {"translation_min_m", &AugmentOptions::translation_min_m},
-    {"translation_max_m", &AugmentOptions::translation_max_m},
-    {"p_2d", &AugmentOptions::p_2d},
-    {"p_3d", &AugmentOptions::p_3d},
-    {"p_original", &AugmentOptions::p_original},
-    {"near_m", &AugmentOptions::near_m},
-    {"splat_max_radius_px", &AugmentOptions::splat_max_radius_px},
-    {"splat_depth_ratio", &AugmentOptions::splat_depth_ratio},
-    {"subpixel_depth_ratio", &AugmentOptions::subpixel_depth_ratio},
-};
 
 Json vector_json(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 }  // namespace
 
-Json AugmentOptions::to_json() const {
-  Json j = Json::object();
-  for (const OptionField& f : kOptionFields) j[f.key] = this->*(f.field);
-  return j;
-}
+Json AugmentOptions::to_json() const { return fields_to_json(augment_option_fields(), *this); }
 
 AugmentOptions AugmentOptions::from_json(const Json& json, const std::string& where) {
   if (!json.is_object()) fail(where, "augmentation options must be a JSON object");
   AugmentOptions o;
-  for (auto it = json.begin(); it != json.end(); ++it) {
-    bool known = false;
-    for (const OptionField& f : kOptionFields) known = known || it.key() == f.key;
-    if (!known) fail(where, "unknown key '" + it.key() + "'");
-  }
-  for (const OptionField& f : kOptionFields) {
-    auto it = json.find(f.key);
-    if (it == json.end() || it->is_null()) continue;
-    if (!it->is_number()) fail(where, std::string("key '") + f.key + "': must be a number");
-    o.*(f.field) = it->get<double>();
-  }
+  fields_merge_json(augment_option_fields(), json, o, where);
   try {
     o.check();
   } catch (const Error& e) {

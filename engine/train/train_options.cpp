@@ -3,9 +3,72 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/option_fields.h"
 #include "core/options.h"
 
 namespace scr {
+
+const std::vector<OptionField<TrainOptions>>& train_option_fields() {
+  using T = TrainOptions;
+  // Key, flag, (unit,) range or choices, member, help. The ranges are check()'s; the cross-field rules are in
+  // check() below. "augmentation" is AugmentOptions' own list (augment_option_fields()).
+  static const std::vector<OptionField<T>> fields = {
+      text_field<T>("preset", "", "paper|cpu|custom", &T::preset,
+                    "the preset these values started from (scr train --preset picks one)"),
+      number_field<T>("width", "width", "", 0.05, 4.0, &T::width, "network width multiplier (1 = the paper's)"),
+      bool_field<T>("batch_norm", "batch-norm", &T::batch_norm, "BatchNorm after each layer (not in the paper)"),
+      int_field<T>("levels", "levels", "", 1, 7, &T::levels,
+                   "encoder-decoder levels (7 = the paper's Table 1; fewer leave the deepest out)"),
+      int_field<T>("input_width", "input-width", "px", 16, 4096, &T::input_width, "network input width"),
+      int_field<T>("input_height", "input-height", "px", 16, 4096, &T::input_height, "network input height"),
+      number_field<T>("learning_rate", "lr", "", 1e-8, 1.0, &T::learning_rate, "initial learning rate (Adam)"),
+      number_field<T>("beta1", "beta1", "", 0.0, 0.9999, &T::beta1, "Adam's beta1"),
+      number_field<T>("beta2", "beta2", "", 0.0, 0.999999, &T::beta2, "Adam's beta2"),
+      number_field<T>("eps", "eps", "", 1e-12, 1e-2, &T::eps, "Adam's epsilon"),
+      text_field<T>("schedule", "schedule", "step|cosine", &T::schedule,
+                    "learning-rate schedule: step (times lr_decay every lr_decay_epochs) or cosine (to "
+                    "lr_min_factor, after the warm-up)"),
+      number_field<T>("lr_decay", "lr-decay", "", 0.0, 1.0, &T::lr_decay, "step schedule: the factor"),
+      number_field<T>("lr_decay_epochs", "lr-decay-epochs", "", 1e-3, 1e9, &T::lr_decay_epochs,
+                      "step schedule: epochs between decays"),
+      number_field<T>("lr_min_factor", "lr-min-factor", "", 0.0, 1.0, &T::lr_min_factor,
+                      "cosine schedule: the last rate over the first"),
+      int_field<T>("warmup_steps", "warmup-steps", "", 0, 100000000, &T::warmup_steps, "steps of linear warm-up"),
+      int_field<T>("batch_size", "batch", "", 1, 4096, &T::batch_size, "images per step"),
+      number_field<T>("epochs", "epochs", "", 1e-3, 1e9, &T::epochs, "run length in epochs (when max_steps is 0)"),
+      int_field<T>("max_steps", "steps", "", 0, 2000000000, &T::max_steps,
+                   "run length in steps (0: epochs decide; --steps overrides epochs)"),
+      number_field<T>("ray_angle_weight", "ray-angle-weight", "", 0.0, 100.0, &T::ray_angle_weight,
+                      "add this times the mean ray angle error (pixels of each sample's image) to the loss (metres "
+                      "per pixel; 0 = eq. 1 only, the paper's; docs/training.md)"),
+      number_field<T>("loss_clamp_m", "loss-clamp", "m", 0.0, 1000.0, &T::loss_clamp_m,
+                      "soft clamp of eq. 1: a pixel's error d counts as d up to this many metres and as sqrt(M d) "
+                      "beyond, so gross errors pull less (0 = eq. 1, the paper's)"),
+      text_field<T>("precision", "precision", "fp32|bf16|auto", &T::precision,
+                    "bf16 = autocast (bf16 convolutions, float32 weights, Adam state, loss and output layer); auto = "
+                    "bf16 where the CPU reports avx512_bf16 or amx_bf16, fp32 elsewhere and on cuda"),
+      bool_field<T>("channels_last", "channels-last", &T::channels_last,
+                    "channels-last memory format for weights and inputs"),
+      bool_field<T>("augment", "", &T::augment, "2D / 3D augmentation (scr train --no-augment turns it off)"),
+      int_field<T>("workers", "workers", "", 1, 256, &T::workers, "data / augmentation threads"),
+      int_field<T>("prefetch", "prefetch", "", 1, 1024, &T::prefetch, "batches prepared ahead of the optimiser"),
+      int_field<T>("torch_threads", "threads", "", 0, 1024, &T::torch_threads,
+                   "LibTorch intra-op threads (0 = its default)"),
+      int_field<T>("replicas", "replicas", "", 1, 64, &T::replicas,
+                   "CPU data parallel: network copies, one thread each, sharing the batch (1 = none)"),
+      int_field<T>("log_every", "log-every", "", 1, 100000000, &T::log_every, "steps between metrics-log lines"),
+      int_field<T>("validate_every", "validate-every", "", 0, 100000000, &T::validate_every,
+                   "steps between validations (0: only at the end)"),
+      int_field<T>("validation_frames", "validation-frames", "", 1, 100000, &T::validation_frames,
+                   "test frames used by validation"),
+      int_field<T>("checkpoint_every", "checkpoint-every", "", 1, 100000000, &T::checkpoint_every,
+                   "steps between checkpoints (also on stop and at the end)"),
+      u64_field<T>("seed", "seed", 0, 18446744073709551615.0, &T::seed,
+                   "seed of initialisation, frame order and augmentation"),
+      text_field<T>("device", "device", "cpu|cuda|auto", &T::device, "cpu | cuda | auto (cuda when available)"),
+  };
+  return fields;
+}
 
 TrainOptions TrainOptions::preset_options(const std::string& name) {
   TrainOptions o;
@@ -56,32 +119,8 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
 }
 
 void TrainOptions::check() const {
-  check_that(preset == "paper" || preset == "cpu" || preset == "custom", "preset", "must be paper, cpu or custom");
-  check_range("width", width, 0.05, 4.0);
-  check_range("levels", levels, 1, 7);
-  check_range("input_width", input_width, 16, 4096);
-  check_range("input_height", input_height, 16, 4096);
-  check_range("learning_rate", learning_rate, 1e-8, 1.0);
-  check_range("beta1", beta1, 0.0, 0.9999);
-  check_range("beta2", beta2, 0.0, 0.999999);
-  check_range("eps", eps, 1e-12, 1e-2);
-  check_that(schedule == "step" || schedule == "cosine", "schedule", "must be 'step' or 'cosine'");
-  check_range("lr_decay", lr_decay, 0.0, 1.0);
-  check_range("lr_decay_epochs", lr_decay_epochs, 1e-3, 1e9);
-  check_range("lr_min_factor", lr_min_factor, 0.0, 1.0);
-  check_range("warmup_steps", warmup_steps, 0, 100000000);
-  check_range("batch_size", batch_size, 1, 4096);
-  check_range("epochs", epochs, 1e-3, 1e9);
-  check_range("max_steps", max_steps, 0, 2000000000);
-  check_range("ray_angle_weight", ray_angle_weight, 0.0, 100.0);
-  check_range("loss_clamp_m", loss_clamp_m, 0.0, 1000.0);
-  check_that(precision == "fp32" || precision == "bf16" || precision == "auto", "precision",
-             "must be fp32, bf16 or auto");
+  fields_check(train_option_fields(), *this);  // each field's range or choices
   augmentation.check();
-  check_range("workers", workers, 1, 256);
-  check_range("prefetch", prefetch, 1, 1024);
-  check_range("torch_threads", torch_threads, 0, 1024);
-  check_range("replicas", replicas, 1, 64);
   check_that(replicas <= batch_size, "replicas", "must not exceed batch_size (each replica needs a share)");
   if (batch_norm) {
     // BatchNorm in training needs more than one value per channel in every layer; the deepest layers are
@@ -93,95 +132,24 @@ void TrainOptions::check() const {
                "(batch_size " +
                    std::to_string(batch_size) + ", replicas " + std::to_string(replicas) + ")");
   }
-  check_range("log_every", log_every, 1, 100000000);
-  check_range("validate_every", validate_every, 0, 100000000);
-  check_range("validation_frames", validation_frames, 1, 100000);
-  check_range("checkpoint_every", checkpoint_every, 1, 100000000);
-  check_that(device == "cpu" || device == "cuda" || device == "auto", "device", "must be cpu, cuda or auto");
 }
 
 Json TrainOptions::to_json() const {
-  return {{"preset", preset},
-          {"width", width},
-          {"batch_norm", batch_norm},
-          {"levels", levels},
-          {"input_width", input_width},
-          {"input_height", input_height},
-          {"learning_rate", learning_rate},
-          {"beta1", beta1},
-          {"beta2", beta2},
-          {"eps", eps},
-          {"schedule", schedule},
-          {"lr_decay", lr_decay},
-          {"lr_decay_epochs", lr_decay_epochs},
-          {"lr_min_factor", lr_min_factor},
-          {"warmup_steps", warmup_steps},
-          {"batch_size", batch_size},
-          {"epochs", epochs},
-          {"max_steps", max_steps},
-          {"ray_angle_weight", ray_angle_weight},
-          {"loss_clamp_m", loss_clamp_m},
-          {"precision", precision},
-          {"channels_last", channels_last},
-          {"augment", augment},
-          {"augmentation", augmentation.to_json()},
-          {"workers", workers},
-          {"prefetch", prefetch},
-          {"torch_threads", torch_threads},
-          {"replicas", replicas},
-          {"log_every", log_every},
-          {"validate_every", validate_every},
-          {"validation_frames", validation_frames},
-          {"checkpoint_every", checkpoint_every},
-          {"seed", seed},
-          {"device", device}};
+  Json j = fields_to_json(train_option_fields(), *this);
+  j["augmentation"] = augmentation.to_json();
+  return j;
 }
 
 void TrainOptions::merge_json(const Json& j, const std::string& where) {
   if (!j.is_object()) fail(where, "training config must be a JSON object");
-  const Json known = to_json();
-  for (auto it = j.begin(); it != j.end(); ++it)
-    if (!known.contains(it.key())) fail(where, "unknown key '" + it.key() + "'");
-  json_get(j, "preset", preset, where);
-  json_get(j, "width", width, where);
-  json_get(j, "batch_norm", batch_norm, where);
-  json_get(j, "levels", levels, where);
-  json_get(j, "input_width", input_width, where);
-  json_get(j, "input_height", input_height, where);
-  json_get(j, "learning_rate", learning_rate, where);
-  json_get(j, "beta1", beta1, where);
-  json_get(j, "beta2", beta2, where);
-  json_get(j, "eps", eps, where);
-  json_get(j, "schedule", schedule, where);
-  json_get(j, "lr_decay", lr_decay, where);
-  json_get(j, "lr_decay_epochs", lr_decay_epochs, where);
-  json_get(j, "lr_min_factor", lr_min_factor, where);
-  json_get(j, "warmup_steps", warmup_steps, where);
-  json_get(j, "batch_size", batch_size, where);
-  json_get(j, "epochs", epochs, where);
-  json_get(j, "max_steps", max_steps, where);
-  json_get(j, "ray_angle_weight", ray_angle_weight, where);
-  json_get(j, "loss_clamp_m", loss_clamp_m, where);
-  json_get(j, "precision", precision, where);
-  json_get(j, "channels_last", channels_last, where);
-  json_get(j, "augment", augment, where);
-  if (j.contains("augmentation")) {
+  fields_merge_json(train_option_fields(), j, *this, where, {"augmentation"});
+  if (j.contains("augmentation") && !j["augmentation"].is_null()) {
     // Over the options so far (the preset's), like every other key: a config naming one range keeps the rest.
     if (!j["augmentation"].is_object()) fail(where, "augmentation: must be a JSON object");
     Json merged = augmentation.to_json();
     merged.update(j["augmentation"]);
     augmentation = AugmentOptions::from_json(merged, where + ": augmentation");
   }
-  json_get(j, "workers", workers, where);
-  json_get(j, "prefetch", prefetch, where);
-  json_get(j, "torch_threads", torch_threads, where);
-  json_get(j, "replicas", replicas, where);
-  json_get(j, "log_every", log_every, where);
-  json_get(j, "validate_every", validate_every, where);
-  json_get(j, "validation_frames", validation_frames, where);
-  json_get(j, "checkpoint_every", checkpoint_every, where);
-  json_get(j, "seed", seed, where);
-  json_get(j, "device", device, where);
   try {
     check();
   } catch (const Error& e) {

@@ -7,6 +7,7 @@
 
 #include "augment/augment.h"
 #include "core/json_io.h"
+#include "core/option_fields.h"
 
 namespace scr {
 
@@ -80,5 +81,10 @@ struct TrainOptions {
   // Learning rate at `step` of a run of `total` steps.
   double learning_rate_at(int64_t step, int64_t total, int64_t frames) const;
 };
+
+// Every field but "augmentation" (AugmentOptions has its own list): config key, scr train's flag, range,
+// help. to_json, merge_json, check(), scr train's flags, scr-studio's --train-set and the Studio's training
+// tab are made from it.
+const std::vector<OptionField<TrainOptions>>& train_option_fields();
 
 }  // namespace scr

@@ -6,3 +6,8 @@ add_dependencies(test_cli scr)
 if(SCR_WITH_TORCH)
   target_compile_definitions(test_cli PRIVATE SCR_TEST_TRAIN_COMMANDS=1)  # scr train exists
 endif()
+if(SCR_WITH_TORCH)
+  # The registries (train_option_fields) against the flags `scr train` declares and reads.
+  scr_add_test(test_cli_registry SOURCES test_cli_registry.cpp DEPS scr::train scr_test_common)
+  add_dependencies(test_cli_registry scr)
+endif()

@@ -19,14 +19,7 @@ namespace {
 
 // Runs `cmd`, returns (exit status, stdout + stderr, or stdout alone).
 std::pair<int, std::string> capture(const std::string& cmd, bool with_stderr = true) {
-  std::string out;
-  FILE* pipe = ::popen((with_stderr ? cmd + " 2>&1" : cmd).c_str(), "r");
-  if (!pipe) return {-1, ""};
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return test::run_capture(with_stderr ? cmd + " 2>&1" : cmd);
 }
 
 // The built `scr`, and the same quoted for a shell command line.

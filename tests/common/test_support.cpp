@@ -1,3 +1,6 @@
+#include <sys/wait.h>
+
+#include <cstdio>
 #include "common/test_support.h"
 
 #include <unistd.h>
@@ -64,6 +67,17 @@ std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "";
+}
+
+std::pair<int, std::string> run_capture(const std::string& cmd) {
+  std::string out;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return {-1, ""};
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
 fs::path build_dir() {

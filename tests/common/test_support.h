@@ -42,4 +42,8 @@ std::string error_of(const std::function<void()>& f);
 // The binary folder of the build (for running `scr` from tests): $SCR_BUILD_DIR.
 fs::path build_dir();
 
+// Runs the shell command `cmd` and returns (exit status, its stdout); -1 when it did not exit normally.
+// Add " 2>&1" to `cmd` to read stderr too.
+std::pair<int, std::string> run_capture(const std::string& cmd);
+
 }  // namespace scr::test

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "args.h"
 #include "core/json_io.h"
 #include "data/coordinate_cache.h"
 #include "net/model.h"
@@ -42,6 +43,13 @@ void TrainingTool::start() {
       state_.preset = t.preset == "paper" ? 0 : 1;
     } catch (const std::exception& e) {
       ctx_.notify(std::string("training config: ") + e.what(), true);
+    }
+  }
+  for (const std::string& setting : o.train_settings) {
+    try {
+      cli::apply_field_setting(train_option_fields(), setting, t, "--train-set");
+    } catch (const std::exception& e) {  // valid over the cpu preset (checked by the parser) but not this config
+      ctx_.notify(e.what(), true);
     }
   }
   if (o.train_steps > 0) t.max_steps = o.train_steps;

@@ -1,0 +1,107 @@
+// The options registries drive `scr train`'s flags: every field with a flag reads back (through
+// `scr train --print-config`, the options the flags resolve to) into its field, an absent one keeps the
+// struct's default, and a value outside its range is a usage error naming the flag.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+
+#include "common/test_support.h"
+#include "core/json_io.h"
+#include "train/train_options.h"
+
+namespace scr {
+namespace {
+
+std::pair<int, std::string> capture(const std::string& cmd) { return test::run_capture(cmd); }
+
+std::string scr() { return "'" + (test::build_dir() / "bin" / "scr").string() + "'"; }
+
+// A value of the field other than `current`, inside what it allows.
+std::string other_value(const OptionField<TrainOptions>& f, const TrainOptions& current) {
+  switch (f.type) {
+    case FieldType::kBool:
+      return current.*f.bool_field ? "0" : "1";
+    case FieldType::kText: {
+      std::string choices = std::string(f.choices) + "|";
+      for (size_t a = 0, b; (b = choices.find('|', a)) != std::string::npos; a = b + 1)
+        if (choices.substr(a, b - a) != current.*f.text_field) return choices.substr(a, b - a);
+      return "";
+    }
+    case FieldType::kInt:
+    case FieldType::kU64: {  // one step from the default (far ends may break rules between fields)
+      const double v = std::stod(f.text(current));
+      return format_number(v + 1 <= f.hi ? v + 1 : v - 1);
+    }
+    case FieldType::kDouble: {
+      const double v = current.*f.double_field;
+      return format_number(v < f.hi ? (v + f.hi) / 2 : (v + f.lo) / 2);
+    }
+  }
+  return "";
+}
+
+TEST(cli, every_train_flag_reads_back_into_its_field) {
+  const TrainOptions paper = TrainOptions::preset_options("paper");
+  auto [rc0, text0] = capture(scr() + " train --print-config --preset paper 2>&1");
+  ASSERT_EQ(rc0, 0) << text0;
+  const Json absent = Json::parse(text0);
+  EXPECT_EQ(absent, paper.to_json()) << "no flag: the struct's defaults (the paper preset is TrainOptions{})";
+
+  int flags = 0;
+  for (const OptionField<TrainOptions>& f : train_option_fields()) {
+    if (!*f.flag) continue;
+    ++flags;
+    const std::string value = other_value(f, paper);
+    ASSERT_FALSE(value.empty()) << f.key;
+    auto [rc, text] = capture(scr() + " train --print-config --preset paper --" + f.flag + " " + value + " 2>&1");
+    ASSERT_EQ(rc, 0) << "--" << f.flag << " " << value << ":\n" << text;
+    const Json j = Json::parse(text);
+    TrainOptions expected = paper;
+    f.set_text(expected, value, f.key);
+    EXPECT_EQ(j.at(f.key), f.json(expected)) << "--" << f.flag << " " << value;
+    EXPECT_NE(j.at(f.key), absent.at(f.key)) << "--" << f.flag << " did not change " << f.key;
+    for (auto it = j.begin(); it != j.end(); ++it) {  // nothing else moved
+      if (it.key() != f.key && !(std::string(f.key) == "epochs" && it.key() == "max_steps")) {
+        EXPECT_EQ(*it, absent.at(it.key())) << "--" << f.flag << " changed " << it.key();
+      }
+    }
+
+    if (f.type == FieldType::kInt || f.type == FieldType::kDouble) {
+      const std::string too_big = format_number(f.hi + (f.type == FieldType::kInt ? 1 : f.hi + 1));
+      auto [rc_bad, bad] = capture(scr() + " train --print-config --" + f.flag + " " + too_big + " 2>&1");
+      EXPECT_EQ(rc_bad, 2) << "--" << f.flag << " " << too_big << ":\n" << bad;
+      EXPECT_NE(bad.find("option --" + std::string(f.flag)), std::string::npos) << bad;
+      EXPECT_NE(bad.find("out of range"), std::string::npos) << bad;
+    }
+  }
+  EXPECT_GE(flags, 25);
+}
+
+// The config file is read through the same registry: a value of the wrong kind is an error naming the key,
+// not truncated or converted (issue 18: a width of 640.9 or true was taken).
+TEST(cli, config_values_of_the_wrong_kind_are_errors_naming_the_key) {
+  test::TempDir dir;
+  for (const std::string& bad : {std::string(R"({"input_width": 640.9})"), std::string(R"({"input_width": true})"),
+                                 std::string(R"({"input_width": 1e20})"), std::string(R"({"batch_norm": 1})"),
+                                 std::string(R"({"schedule": "linear"})"), std::string(R"({"lr": 0.1})"),
+                                 std::string(R"({"augmentation": {"scale_min": "big"}})")}) {
+    const fs::path config = dir.path() / "c.json";
+    std::FILE* f = std::fopen(config.c_str(), "w");
+    ASSERT_TRUE(f);
+    std::fputs(bad.c_str(), f);
+    std::fclose(f);
+    auto [rc, text] = capture(scr() + " train --print-config --config '" + config.string() + "' 2>&1");
+    EXPECT_NE(rc, 0) << bad << ":\n" << text;
+    const Json j = Json::parse(bad);
+    const std::string key = j.begin().key() == "augmentation" ? "scale_min" : j.begin().key();
+    EXPECT_NE(text.find(key), std::string::npos) << bad << ":\n" << text;
+    EXPECT_NE(text.find(config.string()), std::string::npos) << bad << ":\n" << text;
+    EXPECT_EQ(text.find("internal error"), std::string::npos) << bad << ":\n" << text;
+  }
+}
+
+}  // namespace
+}  // namespace scr
