@@ -1,5 +1,5 @@
 // Files: whole-file reads with errors that name the file, atomic writes (temporary file, then rename, so a
-// crash never leaves half a file), and the user's cache directory.
+// crash never leaves half a file), a one-writer lock on a folder, and the user's cache directory.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +22,31 @@ std::string read_file_text(const fs::path& path, size_t max_bytes = kMaxReadByte
 // parent directories.
 void write_file_atomic(const fs::path& path, const void* data, size_t size);
 void write_file_atomic(const fs::path& path, const std::string& text);
+// If `filename` is a temporary of write_file_atomic ("<base>.tmp-<pid>-<n>"), its base name; else "".
+std::string temporary_base(const std::string& filename);
+// Puts `from`'s content at `to` atomically: a hard link under a temporary name renamed over `to` (no copy of
+// the bytes), or where the file system cannot link, a copy written with write_file_atomic.
+void link_file_atomic(const fs::path& from, const fs::path& to);
+// fsync(2) of a folder, so that the renames into it survive a power loss (best effort: some file systems
+// refuse it, which is not an error here).
+void sync_folder(const fs::path& dir);
+
+// One writer per folder: an exclusive flock(2) on "<dir>/.lock", which holds the holder's PID as text. The
+// kernel releases the lock when the holder's process ends however it ends (a SIGKILL leaves no stale lock; the
+// file stays, unlocked). Two FolderLocks on one folder exclude each other within one process too. Throws
+// scr::Error naming the folder and the holder's PID when it is held, or the lock file when it cannot be opened.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& dir);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  const fs::path& path() const { return path_; }  // <dir>/.lock
+
+ private:
+  fs::path path_;
+  int fd_ = -1;
+};
 
 // $SCR_CACHE_DIR, else $XDG_CACHE_HOME/scr, else $HOME/.cache/scr, else <tmp>/scr-cache. Not created.
 fs::path default_cache_dir();

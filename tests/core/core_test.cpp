@@ -1,5 +1,12 @@
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
 
 #include <atomic>
 #include <chrono>
@@ -9,6 +16,7 @@
 #include "common/test_support.h"
 #include "core/cpu_features.h"
 #include "core/error.h"
+#include "core/fs.h"
 #include "core/job.h"
 #include "core/json_io.h"
 #include "core/options.h"
@@ -152,6 +160,65 @@ TEST(core, atomic_write_leaves_no_temporary_file) {
   int files = 0;
   for (auto& e : fs::directory_iterator(dir.path() / "sub")) files += e.is_regular_file();
   EXPECT_EQ(files, 1);
+}
+
+// write_file_atomic's temporaries are recognised (a run start removes those of dead runs); a link put in place
+// shares the file (no copy) and a later atomic write of either name leaves the other as it was.
+TEST(core, temporaries_are_recognised_and_links_are_put_in_place_atomically) {
+  EXPECT_EQ(temporary_base("checkpoint.pt.tmp-1234-7"), "checkpoint.pt");
+  EXPECT_EQ(temporary_base("metrics.jsonl.tmp-1-0"), "metrics.jsonl");
+  for (const char* not_one : {"checkpoint.pt", "a.tmp-12", "a.tmp-x-1", "a.tmp-1-", "a.tmp-1-2b", ".tmp-1-2"})
+    EXPECT_EQ(temporary_base(not_one), "") << not_one;
+  test::TempDir dir;
+  const fs::path a = dir.path() / "a.bin", b = dir.path() / "b.bin";
+  write_file_atomic(a, std::string("first"));
+  write_file_atomic(b, std::string("old"));
+  link_file_atomic(a, b);
+  EXPECT_EQ(read_file_text(b), "first");
+  EXPECT_TRUE(fs::equivalent(a, b));
+  write_file_atomic(b, std::string("second"));  // a new file under b's name: a keeps its content
+  EXPECT_EQ(read_file_text(a), "first");
+  EXPECT_EQ(read_file_text(b), "second");
+  int files = 0;
+  for (auto& e : fs::directory_iterator(dir.path())) files += e.is_regular_file();
+  EXPECT_EQ(files, 2);  // no temporary left
+}
+
+// One writer per folder: a second lock is an error naming the folder and the holder's PID, in this process or
+// another; the lock goes with its holder, also with a process killed by SIGKILL (no stale lock).
+TEST(core, folder_lock_admits_one_writer_and_names_the_holder) {
+  test::TempDir dir;
+  {
+    const FolderLock first(dir.path());
+    EXPECT_EQ(read_file_text(dir.path() / ".lock"), std::to_string(::getpid()) + "\n");
+    const std::string second = test::error_of([&] { FolderLock again(dir.path()); });
+    EXPECT_NE(second.find(dir.path().string()), std::string::npos) << second;
+    EXPECT_NE(second.find("PID " + std::to_string(::getpid())), std::string::npos) << second;
+  }
+  EXPECT_NO_THROW(FolderLock{dir.path()});  // released with its holder
+  // Another process holds it (raw system calls only in the child: the parent may have threads).
+  const std::string lock_file = (dir.path() / ".lock").string();
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int fd = ::open(lock_file.c_str(), O_RDWR);
+    if (fd < 0 || ::flock(fd, LOCK_EX) != 0) ::_exit(1);
+    char text[32];
+    const int n = std::snprintf(text, sizeof text, "%d\n", static_cast<int>(::getpid()));
+    if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, text, static_cast<size_t>(n), 0) != n) ::_exit(1);
+    for (;;) ::pause();
+  }
+  std::string held;
+  for (int i = 0; i < 500 && held.find("PID " + std::to_string(child)) == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    held = test::error_of([&] { FolderLock attempt(dir.path()); });
+  }
+  EXPECT_NE(held.find("PID " + std::to_string(child)), std::string::npos) << held;
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status));
+  EXPECT_NO_THROW(FolderLock{dir.path()});  // the kernel released the dead holder's lock
 }
 
 TEST(core, progress_bar_counts_elapsed_time_from_set_elapsed) {
