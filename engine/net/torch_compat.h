@@ -8,7 +8,9 @@
 #include <torch/torch.h>
 #include <torch/version.h>
 
+#include <sstream>
 #include <string>
+#include <type_traits>
 
 namespace scr::net::compat {
 
@@ -54,5 +56,22 @@ inline bool cudnn_tf32_allowed() { return at::globalContext().allowTF32CuDNN(); 
 // cuDNN's autotuner: picks the fastest convolution algorithm per input shape on first use (the trainer's
 // and the predictor's shapes are fixed, so it pays after one step). Same call in 1.13 and 2.x.
 inline void enable_cudnn_autotuner() { at::globalContext().setBenchmarkCuDNN(true); }
+
+// An optimiser's state of parameter `p`, nullptr when it has none yet (Adam makes it at the first step).
+// 1.13 keys the state by the parameter's TensorImpl address as text (c10::guts::to_string: an ostringstream),
+// 2.x by the address itself.
+template <typename StateMap>
+torch::optim::OptimizerParamState* find_param_state(StateMap& state, const torch::Tensor& p) {
+  using Key = std::decay_t<decltype(state.begin()->first)>;
+  if constexpr (std::is_same_v<Key, std::string>) {
+    std::ostringstream key;
+    key << p.unsafeGetTensorImpl();
+    auto it = state.find(key.str());
+    return it == state.end() ? nullptr : it->second.get();
+  } else {
+    auto it = state.find(p.unsafeGetTensorImpl());
+    return it == state.end() ? nullptr : it->second.get();
+  }
+}
 
 }  // namespace scr::net::compat

@@ -67,12 +67,14 @@ void TrainingSession::run(Job& job) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) fail(out.string(), "cannot create model folder (" + ec.message() + ")");
+  const FolderLock lock(out);  // one writer for the run's whole length; a second fails naming this PID
   const MessageFn message = [&](const std::string& text) {
     TrainEvent ev;
     ev.kind = TrainEvent::Kind::kMessage;
     ev.message = text;
     events_.push(ev);
   };
+  prepare_model_folder(request_, message);  // --force for a folder with a model; leftovers of ended runs
   const auto should_stop = [&] { return job.should_stop(); };
 
   // Batching's input, the model and optimiser, the step, checkpoints, validation: train/training_parts.h.
@@ -89,7 +91,7 @@ void TrainingSession::run(Job& job) {
   torch::optim::Adam& adam = *start.adam;
   int64_t step = start.step;
   if (step > total)
-    fail((out / "train_state.json").string(),
+    fail((out / start.checkpoint_set / "train_state.json").string(),
          "the checkpoint is at step " + std::to_string(step) + ", past this run's " + std::to_string(total) +
              " steps: ask for more (--steps) to go on, or train into a new folder");
   model.set_channels_last(o.channels_last);
@@ -103,12 +105,20 @@ void TrainingSession::run(Job& job) {
 
   Json extra = {{"train", o.to_json()}, {"scene", scene.dir().string()}};
   if (!start.init_record.empty()) extra["init_model"] = start.init_record;  // provenance, not an option
-  const Checkpointer checkpointer(out, extra, o.to_json(), total);
+  Checkpointer checkpointer(out, extra, o.to_json(), total, start.checkpoint_set);
+  // The set of the last checkpoint and its step: a stop right after a periodic checkpoint (or before the first
+  // step of a resumed run) has nothing new to write.
+  fs::path saved_set = start.checkpoint_set.empty() ? fs::path() : out / start.checkpoint_set;
+  int64_t saved_step = saved_set.empty() ? -1 : step;
   auto save_checkpoint = [&] {
+    if (step != saved_step) {
+      saved_set = checkpointer.save(model, adam, step);
+      saved_step = step;
+    }
     TrainEvent ev;
     ev.kind = TrainEvent::Kind::kCheckpoint;
     ev.step = step;
-    ev.message = checkpointer.save(model, adam, step).string();
+    ev.message = saved_set.string();
     events_.push(ev);
   };
   const Frame snapshot_source = scene.load(scene.frames(Split::kTest)[0]);

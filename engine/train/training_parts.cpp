@@ -3,10 +3,13 @@
 #include <cmath>
 #include <exception>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "core/log.h"
+#include "net/torch_compat.h"
 #include "reloc/relocalizer.h"
+#include "train/checkpoint_set.h"
 
 namespace scr::training {
 
@@ -39,10 +42,51 @@ Eigen::Vector3d mean_coordinate(const std::vector<Frame>& frames) {
   return sum / n;
 }
 
+void prepare_model_folder(const TrainRequest& request, const MessageFn& message) {
+  const fs::path& out = request.out_dir;
+  std::error_code ec;
+  if (!request.resume && !request.init_model.empty() && fs::equivalent(request.init_model, out, ec))
+    fail(out.string(), "the init model folder is the output folder (train into another one)");
+  const std::string held = held_model_file(out);
+  if (!request.resume && !request.force && !held.empty())
+    fail(out.string(), "holds a model (" + held +
+                           "): resume its run (--resume) or replace it (--force), or train into another folder");
+  const Leftovers left = remove_checkpoint_leftovers(out);
+  if (!left.removed.empty())
+    message("removed " + std::to_string(left.removed.size()) + " leftover(s) of ended runs in " + out.string() + " (" +
+            std::to_string((left.bytes + (1 << 20) - 1) >> 20) + " MB: unfinished writes, superseded sets)");
+}
+
+void check_optimizer_state(torch::optim::Adam& adam, net::CoordNet& net, int64_t step, const fs::path& file) {
+  auto shape = [](at::IntArrayRef sizes) {
+    std::string text = "[";
+    for (size_t i = 0; i < sizes.size(); ++i) text += (i ? ", " : "") + std::to_string(sizes[i]);
+    return text + "]";
+  };
+  for (const auto& p : net->named_parameters()) {
+    torch::optim::OptimizerParamState* state = net::compat::find_param_state(adam.state(), p.value());
+    if (!state) {
+      if (step == 0) continue;  // Adam makes its state at the first step
+      fail(file.string(), "no optimiser state for tensor '" + p.key() + "' at step " + std::to_string(step) +
+                              " (a damaged checkpoint?)");
+    }
+    const auto& a = static_cast<const torch::optim::AdamParamState&>(*state);
+    for (const torch::Tensor& moment : {a.exp_avg(), a.exp_avg_sq()})
+      if (!moment.defined() || moment.sizes() != p.value().sizes())
+        fail(file.string(), "the optimiser state of tensor '" + p.key() + "' has shape " +
+                                (moment.defined() ? shape(moment.sizes()) : std::string("none")) +
+                                ", the network's is " + shape(p.value().sizes()) +
+                                ": an optimiser state of another network (width, levels or BatchNorm)");
+    if (a.step() != step)
+      fail(file.string(), "the optimiser state has taken " + std::to_string(a.step()) +
+                              " steps, train_state.json says step " + std::to_string(step) +
+                              ": files of different checkpoints");
+  }
+}
+
 RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames, const MessageFn& message) {
   const TrainOptions& o = request.options;
   const fs::path& out = request.out_dir;
-  const fs::path checkpoint = out / "checkpoint.pt", state_file = out / "train_state.json";
   const Json options_json = o.to_json();
   RunStart start;
   auto make_adam = [&]() {
@@ -50,16 +94,40 @@ RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames
         start.model.impl()->net->parameters(),
         torch::optim::AdamOptions(o.learning_rate).betas({o.beta1, o.beta2}).eps(o.eps));
   };
-  start.resumed = request.resume && fs::exists(state_file);
+  // What there is to resume: the set checkpoint.json names, or in a folder of before checkpoint sets the
+  // files beside the model.
+  std::optional<CheckpointManifest> manifest;
+  if (request.resume) manifest = read_checkpoint_manifest(out);  // errors name checkpoint.json
+  const bool legacy = request.resume && !manifest && fs::exists(out / "train_state.json");
+  start.resumed = manifest.has_value() || legacy;
   if (start.resumed) {
-    Json state = load_json_file(state_file);
-    Json saved = state.value("options", Json::object());
+    fs::path set_dir = out;
+    if (manifest) {
+      verify_checkpoint_set(out, *manifest);  // errors name the file that is not the committed one
+      set_dir = out / manifest->set;
+      start.checkpoint_set = manifest->set;
+    } else {
+      message((out / "train_state.json").string() + ": a checkpoint of before checkpoint sets (no " +
+              kCheckpointManifest + "): its files cannot be verified as one set");
+    }
+    const fs::path checkpoint = set_dir / "checkpoint.pt", state_file = set_dir / "train_state.json";
+    const Json state = load_json_file(state_file);
+    if (!state.is_object()) fail(state_file.string(), "not a JSON object (a damaged train state)");
+    const Json saved = state.value("options", Json::object());
     for (const char* k : {"width", "batch_norm", "levels", "input_width", "input_height", "batch_size"}) {
       if (saved.contains(k) && saved[k] != options_json[k])
         fail(state_file.string(), std::string("checkpoint was made with ") + k + " = " + saved[k].dump() +
                                       ", the options say " + options_json[k].dump() + " (mismatched checkpoint)");
     }
-    start.model = Model::load(out, o.device);
+    const Json saved_step = state.value("step", Json(0));
+    if (!saved_step.is_number_integer() || saved_step.get<int64_t>() < 0)
+      fail(state_file.string(), "step " + saved_step.dump() + " is not a non-negative integer (a damaged train state)");
+    start.step = saved_step.get<int64_t>();
+    const Json saved_total = state.value("total_steps", Json());
+    if (saved_total.is_number_integer() && start.step > saved_total.get<int64_t>())
+      fail(state_file.string(), "step " + std::to_string(start.step) + " is past its run's " + saved_total.dump() +
+                                    " steps (a damaged train state)");
+    start.model = Model::load(set_dir, o.device);
     make_adam();
     try {
       // Onto the model's device whatever device wrote it (a checkpoint written on cuda resumes on the CPU).
@@ -68,15 +136,16 @@ RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames
       fail(checkpoint.string(), std::string("cannot read optimiser state (corrupt?): ") +
                                     std::string(e.what_without_backtrace()).substr(0, 200));
     }
-    const Json saved_step = state.value("step", Json(0));
-    if (!saved_step.is_number_integer() || saved_step.get<int64_t>() < 0)
-      fail(state_file.string(), "step " + saved_step.dump() + " is not a non-negative integer (a damaged train state)");
-    start.step = saved_step.get<int64_t>();
-    message("resumed from " + checkpoint.string() + " at step " + std::to_string(start.step));
+    check_optimizer_state(*start.adam, start.model.impl()->net, start.step, checkpoint);
+    if (manifest) link_checkpoint_set(out, *manifest);  // the folder's own files are this set's
+    if (const int dropped = drop_metrics_after(out / "metrics.jsonl", start.step); dropped > 0)
+      message("metrics.jsonl: dropped " + std::to_string(dropped) + " row(s) logged after step " +
+              std::to_string(start.step) + ", the checkpoint's");
+    message("resumed from " + (manifest ? set_dir : checkpoint).string() + " at step " + std::to_string(start.step));
     if (!request.init_model.empty()) message("init model " + request.init_model.string() + " ignored: resuming");
     // Where the weights started, kept across --resume.
-    if (fs::exists(out / "model.json"))
-      start.init_record = load_json_file(out / "model.json").value("init_model", std::string());
+    if (fs::exists(set_dir / "model.json"))
+      start.init_record = load_json_file(set_dir / "model.json").value("init_model", std::string());
     return start;
   }
   if (request.resume) message("no checkpoint in " + out.string() + ": starting a new run");
@@ -106,6 +175,12 @@ RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames
     start.model = Model::create(mc, o.device, o.seed);
   }
   make_adam();
+  // A new run replaces what the folder holds (prepare_model_folder let it), so that a kill before its first
+  // checkpoint leaves nothing of the old run to resume.
+  if (const std::string held = held_model_file(out); !held.empty()) {
+    remove_model_files(out);
+    message("replacing the model in " + out.string());
+  }
   std::ofstream(out / "metrics.jsonl", std::ios::trunc);  // a new run starts a new log
   return start;
 }
@@ -229,17 +304,35 @@ LossParts StepRunner::step(const Batch& b, torch::optim::Adam& adam, double lear
   return parts;
 }
 
-Checkpointer::Checkpointer(fs::path out_dir, Json extra, Json options, int64_t total_steps)
-    : out_(std::move(out_dir)), extra_(std::move(extra)), options_(std::move(options)), total_(total_steps) {}
+Checkpointer::Checkpointer(fs::path out_dir, Json extra, Json options, int64_t total_steps, std::string current_set)
+    : out_(std::move(out_dir)),
+      extra_(std::move(extra)),
+      options_(std::move(options)),
+      total_(total_steps),
+      current_(std::move(current_set)) {}
 
-fs::path Checkpointer::save(const Model& model, torch::optim::Adam& adam, int64_t step) const {
-  const fs::path checkpoint = out_ / "checkpoint.pt";
-  model.save(out_, extra_);
-  std::ostringstream bytes;
-  torch::save(adam, bytes);
-  write_file_atomic(checkpoint, bytes.str());  // temporary file + rename, unique per call
-  save_json_file(out_ / "train_state.json", {{"step", step}, {"total_steps", total_}, {"options", options_}});
-  return checkpoint;
+fs::path Checkpointer::save(const Model& model, torch::optim::Adam& adam, int64_t step) {
+  const fs::path set = new_checkpoint_set_dir(out_, step);
+  CheckpointManifest committed;
+  try {
+    model.save(set, extra_);  // weights.pt, model.json
+    std::ostringstream bytes;
+    torch::save(adam, bytes);
+    write_file_atomic(set / "checkpoint.pt", bytes.str());  // temporary file + rename, unique per call
+    save_json_file(set / "train_state.json", {{"step", step}, {"total_steps", total_}, {"options", options_}});
+    committed = commit_checkpoint_set(out_, set, step, total_);  // its last act, the manifest's rename, commits
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(set, ec);  // not committed: checkpoint.json still names the previous set
+    throw;
+  }
+  link_checkpoint_set(out_, committed);
+  if (!current_.empty() && current_ != committed.set) {
+    std::error_code ec;
+    fs::remove_all(out_ / current_, ec);  // superseded; what a failure here leaves, the next run removes
+  }
+  current_ = committed.set;
+  return set;
 }
 
 ValidationMetrics validate(const Scene& scene, const Model& model, int frames,

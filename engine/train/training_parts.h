@@ -156,15 +156,30 @@ Eigen::Vector3d mean_coordinate(const std::vector<Frame>& frames);
 struct RunStart {
   Model model;
   std::unique_ptr<torch::optim::Adam> adam;
-  int64_t step = 0;         // the first step to run (the checkpoint's when resumed)
-  bool resumed = false;     // from out_dir's checkpoint
-  std::string init_record;  // where the weights started (model.json's "init_model"; "" for a fresh network)
+  int64_t step = 0;            // the first step to run (the checkpoint's when resumed)
+  bool resumed = false;        // from out_dir's checkpoint
+  std::string init_record;     // where the weights started (model.json's "init_model"; "" for a fresh network)
+  std::string checkpoint_set;  // the set resumed from ("checkpoint-30"; "" for a new run or a folder of before
+                               // checkpoint sets, checkpoint_set.h)
 };
-// Fresh (seeded, centred on the frames' mean coordinate), resumed from the request's out_dir (options that
-// change the architecture or the batch must match the checkpoint's; its step must be a non-negative integer)
-// or started from init_model's weights.
-// A new run truncates metrics.jsonl. Errors name the file.
+// Before a run writes into the request's out_dir (with its FolderLock held): a folder that holds a model
+// (checkpoint_set.h: held_model_file) takes a new run only with request.force (or resume); leftovers of
+// ended runs are removed (remove_checkpoint_leftovers), with a message. Errors name the folder.
+void prepare_model_folder(const TrainRequest& request, const MessageFn& message);
+// Fresh (seeded, centred on the frames' mean coordinate), resumed from the request's out_dir or started from
+// init_model's weights. Resuming reads the set checkpoint.json names after verifying it (checkpoint_set.h),
+// or a folder of before checkpoint sets (train_state.json, checkpoint.pt beside the model, unverified, with a
+// message); options that change the architecture or the batch must match the checkpoint's, its step must be
+// a non-negative integer within its run, and Adam's state must fit the network and have taken that many
+// steps (check_optimizer_state); metrics.jsonl loses the rows after the checkpoint's step. A new run removes
+// the folder's model and checkpoint (the caller decides whether it may: TrainRequest::force) and truncates
+// metrics.jsonl. Errors name the file.
 RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames, const MessageFn& message);
+
+// Adam's state (loaded from `file`) against the network: each parameter's moments have its shape and have
+// taken `step` steps (a run takes one Adam step per training step; none at step 0). Throws naming `file` and
+// the tensor: an optimiser state of another network width, or of another step than train_state.json's.
+void check_optimizer_state(torch::optim::Adam& adam, net::CoordNet& net, int64_t step, const fs::path& file);
 
 // --- The step ----------------------------------------------------------------------------------------------
 
@@ -266,17 +281,21 @@ class StepRunner {
 
 // --- Checkpoints -------------------------------------------------------------------------------------------
 
-// Writes a checkpoint into the model folder: model.json + weights.pt (Model::save, with `extra`),
-// checkpoint.pt (Adam's state) and train_state.json (step, total, options), each atomically.
+// Writes checkpoints as sets (checkpoint_set.h): model.json + weights.pt (Model::save, with `extra`),
+// checkpoint.pt (Adam's state) and train_state.json (step, total, options) into a fresh set folder, then
+// checkpoint.json, which commits it; then the files are linked into the model folder and the previous set
+// (`current_set` at first: the one the run resumed from) is removed. A failed write removes its set and
+// leaves the previous one committed.
 class Checkpointer {
  public:
-  Checkpointer(fs::path out_dir, Json extra, Json options, int64_t total_steps);
-  fs::path save(const Model& model, torch::optim::Adam& adam, int64_t step) const;  // returns checkpoint.pt
+  Checkpointer(fs::path out_dir, Json extra, Json options, int64_t total_steps, std::string current_set = "");
+  fs::path save(const Model& model, torch::optim::Adam& adam, int64_t step);  // returns the set's folder
 
  private:
   fs::path out_;
   Json extra_, options_;
   int64_t total_;
+  std::string current_;
 };
 
 // --- Validation and snapshots ------------------------------------------------------------------------------

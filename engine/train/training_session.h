@@ -1,7 +1,7 @@
 // Training a relocaliser for one scene: the loop (Adam, masked Euclidean loss, augmentation in worker
-// threads), a JSONL metrics log, atomic checkpoints and --resume, and the TrainingSession object that the CLI
-// and the Studio both drive (start / pause / resume / stop, events, a snapshot of the running network).
-// Torch-free interface; the loop lives in trainer.cpp.
+// threads), a JSONL metrics log, checkpoints as atomic sets and --resume, a locked model folder, and the
+// TrainingSession object that the CLI and the Studio both drive (start / pause / resume / stop, events, a snapshot of
+// the running network). Torch-free interface; the loop lives in trainer.cpp.
 #pragma once
 
 #include <memory>
@@ -21,8 +21,14 @@ struct TrainRequest {
   fs::path scene_dir;
   SceneOptions scene;  // its width/height are replaced by the options' input size
   TrainOptions options;
-  fs::path out_dir;     // the model folder: model.json, weights.pt, checkpoint.pt, metrics.jsonl
+  // The model folder: model.json, weights.pt, checkpoint.pt, train_state.json (the latest checkpoint set,
+  // linked from checkpoint-<step>/, which checkpoint.json names: train/checkpoint_set.h), metrics.jsonl. A run
+  // holds its lock (.lock, flock): a second run into it fails naming the first one's PID.
+  fs::path out_dir;
   bool resume = false;  // continue from out_dir's checkpoint (same step, schedule, optimiser state)
+  // A new run (not resumed) into an out_dir that holds a model replaces it only with force; without, the run
+  // fails naming the file it found. (With resume and no checkpoint to resume, a new run starts anyway.)
+  bool force = false;
   // A new run from this model folder's weights, BatchNorm statistics and scene centre instead of a fresh
   // network (step 0, fresh Adam, the options' schedule); its width and batch_norm must be the options', its
   // input size need not (fine-tuning at another resolution). Recorded in model.json as "init_model" (not a
@@ -74,7 +80,7 @@ class TrainingSession {
   void start();  // throws scr::Error if already running; errors of the run arrive as a kFailed event
   void pause();
   void resume();
-  void stop();  // writes a checkpoint, then the run ends with a kStopped event
+  void stop();  // writes a checkpoint, then the run ends with a kStopped event (scr train: Ctrl-C, SIGTERM)
   void wait();
   bool running() const { return job_.running(); }
   Job::State state() const { return job_.state(); }

@@ -1,7 +1,10 @@
 // The parts of a training run (train/training_parts.h) on their own: batching is deterministic whatever the
-// number of loader threads, and a checkpoint written by Checkpointer is what start_run resumes from.
+// number of loader threads, a checkpoint written by Checkpointer is what start_run resumes from, and Adam's
+// state is checked against the network it is loaded for.
 // This test touches tensors, so it includes the torch-side header as engine/train does.
 #include <gtest/gtest.h>
+
+#include <sstream>
 
 #include "common/test_support.h"
 #include "train/training_parts.h"
@@ -77,20 +80,25 @@ TEST(train_parts, a_checkpoint_is_what_start_run_resumes) {
   training::RunStart fresh = training::start_run(req, frames, quiet);
   EXPECT_FALSE(fresh.resumed);
   EXPECT_EQ(fresh.step, 0);
-  // One step, so that Adam has state, then a checkpoint at step 7.
+  // One step, so that Adam has state, then the checkpoint of step 1: a set, committed by checkpoint.json,
+  // its files linked into the model folder.
   training::StepRunner runner(*fresh.model.impl(), req.options, quiet);
   training::BatchLoader loader(frames, req.options, 0, fresh.model.config().centre, false);
   training::TimeSplit split;
   runner.step(loader.take(), *fresh.adam, 1e-3, split, [](double&) {});
-  const training::Checkpointer checkpointer(req.out_dir, Json::object(), req.options.to_json(), 100);
-  EXPECT_EQ(checkpointer.save(fresh.model, *fresh.adam, 7), req.out_dir / "checkpoint.pt");
-  for (const char* f : {"model.json", "weights.pt", "checkpoint.pt", "train_state.json"})
-    EXPECT_TRUE(fs::exists(req.out_dir / f)) << f;
+  training::Checkpointer checkpointer(req.out_dir, Json::object(), req.options.to_json(), 100);
+  EXPECT_EQ(checkpointer.save(fresh.model, *fresh.adam, 1), req.out_dir / "checkpoint-1");
+  for (const char* f : {"model.json", "weights.pt", "checkpoint.pt", "train_state.json"}) {
+    EXPECT_TRUE(fs::exists(req.out_dir / "checkpoint-1" / f)) << f;
+    EXPECT_TRUE(fs::equivalent(req.out_dir / f, req.out_dir / "checkpoint-1" / f)) << f;
+  }
+  EXPECT_TRUE(fs::exists(req.out_dir / "checkpoint.json"));
 
   req.resume = true;
   training::RunStart resumed = training::start_run(req, frames, quiet);
   EXPECT_TRUE(resumed.resumed);
-  EXPECT_EQ(resumed.step, 7);
+  EXPECT_EQ(resumed.step, 1);
+  EXPECT_EQ(resumed.checkpoint_set, "checkpoint-1");
   const auto a = fresh.model.impl()->net->parameters(), b = resumed.model.impl()->net->parameters();
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << i;
@@ -102,6 +110,26 @@ TEST(train_parts, a_checkpoint_is_what_start_run_resumes) {
   runner2.step(l2.take(), *resumed.adam, 1e-3, split, [](double&) {});
   const auto a2 = fresh.model.impl()->net->parameters(), b2 = resumed.model.impl()->net->parameters();
   for (size_t i = 0; i < a2.size(); ++i) EXPECT_TRUE(torch::equal(a2[i], b2[i])) << i;
+  // Adam's state fits the network and has taken the train state's steps; another step or another width is
+  // refused naming the file and the tensor.
+  EXPECT_NO_THROW(training::check_optimizer_state(*resumed.adam, resumed.model.impl()->net, 2, "adam.pt"));
+  const std::string step =
+      test::error_of([&] { training::check_optimizer_state(*resumed.adam, resumed.model.impl()->net, 3, "adam.pt"); });
+  EXPECT_NE(step.find("adam.pt: the optimiser state has taken 2 steps, train_state.json says step 3"),
+            std::string::npos)
+      << step;
+  ModelConfig wider = resumed.model.config();
+  wider.width = 0.5;
+  Model other = Model::create(wider, "cpu");
+  torch::optim::Adam other_adam(other.impl()->net->parameters(), torch::optim::AdamOptions(1e-3));
+  std::ostringstream saved;
+  torch::save(*resumed.adam, saved);
+  std::istringstream in(saved.str());
+  torch::load(other_adam, in);  // LibTorch takes it: the tensors are matched by position, not checked
+  const std::string width =
+      test::error_of([&] { training::check_optimizer_state(other_adam, other.impl()->net, 2, "adam.pt"); });
+  EXPECT_NE(width.find("adam.pt: the optimiser state of tensor '"), std::string::npos) << width;
+  EXPECT_NE(width.find("another network"), std::string::npos) << width;
   // A mismatched architecture is refused, naming the file.
   req.options.width = 0.5;
   EXPECT_NE(test::error_of([&] { training::start_run(req, frames, quiet); }).find("train_state.json"),

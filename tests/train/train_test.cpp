@@ -1,6 +1,7 @@
-// Training: options, a tiny end-to-end run, checkpoint / resume, bad checkpoints. Torch-free (the engine's
-// TrainingSession interface is).
+// Training: options, a tiny end-to-end run, checkpoint / resume, checkpoint sets, bad checkpoints, the model
+// folder's lock and --force. Torch-free (the engine's TrainingSession interface and checkpoint_set.h are).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <thread>
@@ -8,7 +9,9 @@
 #include "common/test_support.h"
 #include "core/cpu_features.h"
 #include "core/error.h"
+#include "core/fs.h"
 #include "reloc/relocalizer.h"
+#include "train/checkpoint_set.h"
 #include "train/training_session.h"
 
 namespace scr {
@@ -85,6 +88,38 @@ TrainRequest finished_five_step_run(const fs::path& out_dir) {
   EXPECT_EQ(events.back().kind, TrainEvent::Kind::kFinished) << events.back().message;
   return req;
 }
+
+// The folder of the set checkpoint.json names.
+fs::path committed_set(const fs::path& out) {
+  const auto m = training::read_checkpoint_manifest(out);
+  EXPECT_TRUE(m.has_value()) << out;
+  return m ? out / m->set : out;
+}
+
+// Records the set's files in checkpoint.json again after a test changed one (as someone who rewrites the
+// manifest too would), so that the checks behind the manifest's are the ones that must refuse.
+void reseal(const fs::path& out) {
+  training::CheckpointManifest m = *training::read_checkpoint_manifest(out);
+  for (auto& f : m.files) f = training::describe_checkpoint_file(out / m.set / f.name);
+  save_json_file(out / training::kCheckpointManifest, m.to_json());
+}
+
+// A folder as scr wrote it before checkpoint sets: the four files beside each other, no checkpoint.json.
+void make_pre_set_folder(const fs::path& out) {
+  const fs::path set = committed_set(out);
+  fs::remove(out / training::kCheckpointManifest);
+  fs::remove_all(set);  // the folder's own links are the files now
+}
+
+// The run's error, "" when it did not fail.
+std::string failure_of(const TrainRequest& req, std::vector<TrainEvent>* events = nullptr) {
+  TrainingSession s(req);
+  auto ev = run_session(s);
+  if (events) *events = ev;
+  return ev.back().kind == TrainEvent::Kind::kFailed ? ev.back().message : "";
+}
+
+std::string bytes_of(const fs::path& f) { return read_file_text(f); }
 
 std::vector<std::string> metric_lines(const fs::path& dir) {
   std::ifstream in(dir / "metrics.jsonl");
@@ -456,37 +491,302 @@ TEST(train, corrupt_or_mismatched_checkpoint_is_a_clear_error) {
     ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFailed);
     EXPECT_NE(ev.back().message.find("mismatched checkpoint"), std::string::npos) << ev.back().message;
   }
-  // A corrupt optimiser state.
-  write_file_atomic(req.out_dir / "checkpoint.pt", std::string("not a checkpoint"));
+  // A corrupt optimiser state: not the file checkpoint.json records; recorded again, not an optimiser state.
+  write_file_atomic(committed_set(req.out_dir) / "checkpoint.pt", std::string("not a checkpoint"));
   TrainRequest again = req;
   again.resume = true;
   again.options.max_steps = 10;
-  TrainingSession s(again);
-  auto ev = run_session(s);
-  ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFailed);
-  EXPECT_NE(ev.back().message.find("checkpoint.pt"), std::string::npos) << ev.back().message;
+  const std::string unrecorded = failure_of(again);
+  EXPECT_NE(unrecorded.find("checkpoint.pt"), std::string::npos) << unrecorded;
+  EXPECT_NE(unrecorded.find("checkpoint.json records"), std::string::npos) << unrecorded;
+  reseal(req.out_dir);
+  const std::string corrupt = failure_of(again);
+  EXPECT_NE(corrupt.find("checkpoint.pt"), std::string::npos) << corrupt;
+  EXPECT_NE(corrupt.find("cannot read optimiser state"), std::string::npos) << corrupt;
 }
 
 // A damaged step in train_state.json (issue 18: -100 crashed the loader with SIGSEGV; 1e15 "trained" in no
-// time) is an error naming the file, as is a step past the run's length.
+// time) is an error naming the file, as is a step past the run's length: in a checkpoint set (where the
+// manifest's step must be the train state's, even with the manifest recorded again) and in a folder of
+// before checkpoint sets (where the train state's own checks refuse it). Such a folder with a good train state
+// still resumes, and its next checkpoint is a set.
 TEST(train, a_bad_step_in_the_train_state_is_a_clear_error) {
   test::TempDir dir;
   const TrainRequest req = finished_five_step_run(dir.path() / "model");
-  ASSERT_TRUE(fs::exists(req.out_dir / "train_state.json"));
-  const Json good = load_json_file(req.out_dir / "train_state.json");
-  for (const Json& step : {Json(-100), Json(1e15), Json("ten"), Json(2.5)}) {
+  const fs::path state_file = committed_set(req.out_dir) / "train_state.json";
+  ASSERT_TRUE(fs::exists(state_file));
+  const Json good = load_json_file(state_file);
+  TrainRequest again = req;
+  again.resume = true;
+  again.options.max_steps = 10;
+  const std::vector<Json> bad_steps = {Json(-100), Json(1e15), Json("ten"), Json(2.5), Json(6), Json(4)};
+  for (const Json& step : bad_steps) {
+    Json state = good;
+    state["step"] = step;
+    save_json_file(state_file, state);
+    reseal(req.out_dir);
+    const std::string message = failure_of(again);
+    EXPECT_NE(message.find("train_state.json"), std::string::npos) << step.dump() << ": " << message;
+    EXPECT_NE(message.find("checkpoint.json says 5"), std::string::npos) << step.dump() << ": " << message;
+  }
+  save_json_file(state_file, good);
+  reseal(req.out_dir);
+  make_pre_set_folder(req.out_dir);
+  for (const Json& step : bad_steps) {
+    if (step == Json(4)) continue;  // a step of its own: Adam's state refuses it (below)
     Json state = good;
     state["step"] = step;
     save_json_file(req.out_dir / "train_state.json", state);
-    TrainRequest again = req;
-    again.resume = true;
-    again.options.max_steps = 10;
-    TrainingSession s(again);
-    auto ev = run_session(s);
-    ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFailed) << step.dump();
-    EXPECT_NE(ev.back().message.find("train_state.json"), std::string::npos)
-        << step.dump() << ": " << ev.back().message;
+    const std::string message = failure_of(again);
+    EXPECT_NE(message.find("train_state.json"), std::string::npos) << step.dump() << ": " << message;
   }
+  Json four = good;
+  four["step"] = 4;  // within the run, but Adam's state has taken 5 steps
+  save_json_file(req.out_dir / "train_state.json", four);
+  const std::string other_step = failure_of(again);
+  EXPECT_NE(other_step.find("checkpoint.pt"), std::string::npos) << other_step;
+  EXPECT_NE(other_step.find("taken 5 steps"), std::string::npos) << other_step;
+  save_json_file(req.out_dir / "train_state.json", good);
+  std::vector<TrainEvent> events;
+  ASSERT_EQ(failure_of(again, &events), "");
+  bool said = false;
+  for (const TrainEvent& e : events) said |= e.message.find("before checkpoint sets") != std::string::npos;
+  EXPECT_TRUE(said) << "no message that the folder's checkpoint could not be verified";
+  EXPECT_EQ(training::read_checkpoint_manifest(req.out_dir)->step, 10);
+}
+
+// A checkpoint is one set: the files of one step in checkpoint-<step>/, named by checkpoint.json and linked into
+// the model folder; the previous set goes once the next one is committed. What a kill during a write leaves
+// (a set checkpoint.json does not name, temporaries, the folder's own files of another step) is removed or
+// repaired when the next run starts, and the resume starts from the committed set.
+TEST(train, a_checkpoint_is_one_set_named_by_its_manifest) {
+  test::TempDir dir;
+  TrainRequest req;
+  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  req.options = tiny_options();
+  req.options.max_steps = 10;
+  req.options.checkpoint_every = 5;  // sets at 5 and 10
+  req.out_dir = dir.path() / "model";
+  ASSERT_EQ(failure_of(req), "");
+  const fs::path& out = req.out_dir;
+  const auto m = training::read_checkpoint_manifest(out);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->step, 10);
+  EXPECT_EQ(m->total_steps, 10);
+  EXPECT_EQ(m->set, "checkpoint-10");
+  EXPECT_FALSE(fs::exists(out / "checkpoint-5"));  // superseded
+  EXPECT_NO_THROW(training::verify_checkpoint_set(out, *m));
+  for (const std::string& name : training::checkpoint_files())
+    EXPECT_TRUE(fs::equivalent(out / name, out / m->set / name)) << name;
+  EXPECT_EQ(load_json_file(out / "train_state.json")["step"], 10);
+  EXPECT_EQ(Model::load(out, "cpu").parameter_count(), Model::load(out / m->set, "cpu").parameter_count());
+
+  // A kill during the write of step 15's set, after it had replaced the folder's weights.pt (as a kill between
+  // the links would): its set is uncommitted, temporaries of 35 MB each in the field.
+  const fs::path torn = out / "checkpoint-15";
+  fs::create_directories(torn);
+  write_file_atomic(torn / "weights.pt", bytes_of(out / "weights.pt"));
+  write_file_atomic(torn / "checkpoint.pt.tmp-999999-3", std::string(1000, 'x'));
+  write_file_atomic(out / "checkpoint.pt.tmp-999999-4", std::string(1000, 'x'));
+  write_file_atomic(out / "weights.pt.tmp-999998-0", std::string(1000, 'x'));
+  write_file_atomic(out / "weights.pt", std::string("step 15's weights, cut short"));
+  write_file_atomic(out / "notes.tmp-999999-5", std::string("not the run's: stays"));
+  TrainRequest again = req;
+  again.resume = true;
+  again.options.max_steps = 12;
+  std::vector<TrainEvent> events;
+  ASSERT_EQ(failure_of(again, &events), "");
+  bool removed = false, resumed = false;
+  for (const TrainEvent& e : events) {
+    removed |= e.message.find("removed 3 leftover(s)") != std::string::npos;
+    resumed |= e.message.find("resumed from " + (out / "checkpoint-10").string() + " at step 10") != std::string::npos;
+  }
+  EXPECT_TRUE(removed);
+  EXPECT_TRUE(resumed);
+  EXPECT_FALSE(fs::exists(torn));
+  EXPECT_FALSE(fs::exists(out / "checkpoint.pt.tmp-999999-4"));
+  EXPECT_FALSE(fs::exists(out / "weights.pt.tmp-999998-0"));
+  EXPECT_TRUE(fs::exists(out / "notes.tmp-999999-5"));
+  EXPECT_EQ(training::read_checkpoint_manifest(out)->set, "checkpoint-12");
+  EXPECT_FALSE(fs::exists(out / "checkpoint-10"));
+  EXPECT_TRUE(fs::equivalent(out / "weights.pt", out / "checkpoint-12" / "weights.pt"));
+  EXPECT_NO_THROW(Model::load(out, "cpu"));
+}
+
+// A set whose files are not the ones checkpoint.json records is refused, naming the file: another size,
+// other content of the same size, a missing file, a manifest that points outside the folder.
+TEST(train, a_set_that_is_not_the_committed_one_is_refused_naming_the_file) {
+  test::TempDir dir;
+  const TrainRequest req = finished_five_step_run(dir.path() / "model");
+  const fs::path set = committed_set(req.out_dir);
+  TrainRequest again = req;
+  again.resume = true;
+  again.options.max_steps = 10;
+  const std::string weights = bytes_of(set / "weights.pt"), adam = bytes_of(set / "checkpoint.pt");
+  const std::string state = bytes_of(set / "train_state.json"), manifest = bytes_of(req.out_dir / "checkpoint.json");
+
+  write_file_atomic(set / "weights.pt", weights + "x");
+  std::string m = failure_of(again);
+  EXPECT_NE(m.find((set / "weights.pt").string()), std::string::npos) << m;
+  EXPECT_NE(m.find("bytes, checkpoint.json records"), std::string::npos) << m;
+  write_file_atomic(set / "weights.pt", weights);
+
+  std::string flipped = adam;
+  flipped[flipped.size() / 2] ^= 0x55;
+  write_file_atomic(set / "checkpoint.pt", flipped);
+  m = failure_of(again);
+  EXPECT_NE(m.find((set / "checkpoint.pt").string()), std::string::npos) << m;
+  EXPECT_NE(m.find("content CRC-32"), std::string::npos) << m;
+  write_file_atomic(set / "checkpoint.pt", adam);
+
+  fs::remove(set / "train_state.json");
+  m = failure_of(again);
+  EXPECT_NE(m.find((set / "train_state.json").string()), std::string::npos) << m;
+  EXPECT_NE(m.find("missing"), std::string::npos) << m;
+  write_file_atomic(set / "train_state.json", state);
+
+  Json outside = Json::parse(manifest);
+  outside["set"] = "../elsewhere";
+  save_json_file(req.out_dir / "checkpoint.json", outside);
+  m = failure_of(again);
+  EXPECT_NE(m.find("checkpoint.json"), std::string::npos) << m;
+  EXPECT_NE(m.find("'set'"), std::string::npos) << m;
+  write_file_atomic(req.out_dir / "checkpoint.json", manifest);
+
+  EXPECT_EQ(failure_of(again), "");  // the set as it was written resumes
+}
+
+// Issue 18: an optimiser state of another network width said "resumed ... at step 5" and then failed with a
+// bare tensor-size error. It is refused before training, naming checkpoint.pt and the tensor, in a set whose
+// manifest records it and in a folder of before checkpoint sets.
+TEST(train, an_optimiser_state_of_another_width_is_refused_before_training) {
+  test::TempDir dir;
+  const TrainRequest a = finished_five_step_run(dir.path() / "a");
+  TrainRequest b = a;
+  b.out_dir = dir.path() / "b";
+  b.options.width = 0.5;
+  ASSERT_EQ(failure_of(b), "");
+  const std::string wider = bytes_of(committed_set(b.out_dir) / "checkpoint.pt");
+  write_file_atomic(committed_set(a.out_dir) / "checkpoint.pt", wider);
+  reseal(a.out_dir);
+  TrainRequest again = a;
+  again.resume = true;
+  again.options.max_steps = 10;
+  for (bool sets : {true, false}) {
+    if (!sets) {
+      make_pre_set_folder(a.out_dir);
+      write_file_atomic(a.out_dir / "checkpoint.pt", wider);
+    }
+    std::vector<TrainEvent> events;
+    const std::string m = failure_of(again, &events);
+    EXPECT_NE(m.find("checkpoint.pt"), std::string::npos) << m;
+    EXPECT_NE(m.find("another network"), std::string::npos) << m;
+    EXPECT_NE(m.find("has shape ["), std::string::npos) << m;
+    for (const TrainEvent& e : events) {
+      EXPECT_NE(e.kind, TrainEvent::Kind::kStep) << "trained before refusing";
+      EXPECT_EQ(e.message.find("resumed from"), std::string::npos) << e.message;
+    }
+  }
+}
+
+// One writer per model folder: a second run into it fails naming the first's PID (here this process's), while
+// the first runs on; a lock held by anyone else is refused the same way.
+TEST(train, a_second_run_into_a_folder_is_refused_naming_the_first) {
+  test::TempDir dir;
+  TrainRequest req;
+  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  req.options = tiny_options();
+  req.options.max_steps = 100000;
+  req.out_dir = dir.path() / "model";
+  TrainingSession first(req);
+  first.start();
+  for (int64_t seen = 0; seen < 5;) {
+    if (auto e = first.poll()) {
+      if (e->kind == TrainEvent::Kind::kStep) seen = e->step;
+      ASSERT_NE(e->kind, TrainEvent::Kind::kFailed) << e->message;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  TrainRequest second = req;
+  second.resume = true;
+  const std::string m = failure_of(second);
+  EXPECT_NE(m.find("PID " + std::to_string(::getpid())), std::string::npos) << m;
+  EXPECT_NE(m.find(req.out_dir.string()), std::string::npos) << m;
+  EXPECT_TRUE(first.running());
+  first.stop();
+  first.wait();
+  TrainEvent last;
+  while (auto e = first.poll()) last = *e;
+  EXPECT_EQ(last.kind, TrainEvent::Kind::kStopped);
+  {
+    const FolderLock held(req.out_dir);
+    EXPECT_NE(failure_of(second).find("PID " + std::to_string(::getpid())), std::string::npos);
+  }
+  second.options.max_steps = training::read_checkpoint_manifest(req.out_dir)->step + 2;
+  EXPECT_EQ(failure_of(second), "");  // the lock went with its holder
+}
+
+// A new run into a folder that holds a model needs force (or resume); refused, the folder is as it was. With
+// force the old model and its sets go before the new run writes, and the log starts again.
+TEST(train, a_new_run_into_a_folder_with_a_model_needs_force) {
+  test::TempDir dir;
+  const TrainRequest req = finished_five_step_run(dir.path() / "model");
+  const std::string manifest = bytes_of(req.out_dir / "checkpoint.json");
+  const size_t rows = metric_lines(req.out_dir).size();
+  TrainRequest fresh = req;
+  fresh.options.max_steps = 3;
+  fresh.options.checkpoint_every = 3;
+  const std::string m = failure_of(fresh);
+  EXPECT_NE(m.find("holds a model (model.json)"), std::string::npos) << m;
+  EXPECT_NE(m.find("--force"), std::string::npos) << m;
+  EXPECT_EQ(bytes_of(req.out_dir / "checkpoint.json"), manifest);
+  EXPECT_EQ(metric_lines(req.out_dir).size(), rows);
+  TrainRequest into_itself = fresh;
+  into_itself.init_model = req.out_dir;
+  EXPECT_NE(failure_of(into_itself).find("output folder"), std::string::npos);
+  fresh.force = true;
+  ASSERT_EQ(failure_of(fresh), "");
+  EXPECT_EQ(training::read_checkpoint_manifest(req.out_dir)->set, "checkpoint-3");
+  EXPECT_FALSE(fs::exists(req.out_dir / "checkpoint-5"));
+  for (const std::string& l : metric_lines(req.out_dir)) EXPECT_LE(Json::parse(l)["step"].get<int>(), 3) << l;
+}
+
+// After a resume the metrics log goes on without repeating steps: the rows a killed run logged after its last
+// checkpoint, and a row cut short, are dropped before the resumed run appends.
+TEST(train, metrics_after_a_resume_do_not_repeat_steps) {
+  test::TempDir dir;
+  TrainRequest req;
+  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  req.options = tiny_options();
+  req.options.max_steps = 10;
+  req.options.checkpoint_every = 5;
+  req.options.log_every = 1;
+  req.out_dir = dir.path() / "model";
+  ASSERT_EQ(failure_of(req), "");
+  {
+    std::ofstream log(req.out_dir / "metrics.jsonl", std::ios::app);  // as a run killed at step 12 left it
+    log << Json{{"step", 11}, {"loss", 1.0}}.dump() << '\n'
+        << Json{{"step", 12}, {"loss", 1.0}}.dump() << '\n'
+        << "{\"step\": 13, \"lo";
+  }
+  TrainRequest again = req;
+  again.resume = true;
+  again.options.max_steps = 15;
+  std::vector<TrainEvent> events;
+  ASSERT_EQ(failure_of(again, &events), "");
+  bool said = false;
+  for (const TrainEvent& e : events)
+    said |= e.message.find("dropped 3 row(s) logged after step 10") != std::string::npos;
+  EXPECT_TRUE(said);
+  std::vector<int> steps;
+  for (const std::string& l : metric_lines(req.out_dir)) {
+    const Json j = Json::parse(l);  // every line parses
+    if (!j.contains("val")) steps.push_back(j["step"].get<int>());
+  }
+  std::vector<int> expected(15);
+  for (int i = 0; i < 15; ++i) expected[i] = i + 1;
+  EXPECT_EQ(steps, expected);
 }
 
 TEST(train, init_model_starts_from_its_weights_at_another_input_size) {
