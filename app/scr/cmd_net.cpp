@@ -1,4 +1,5 @@
 // Network commands: scr train, scr eval, scr bench net. Built only with LibTorch (SCR_WITH_TORCH).
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -21,15 +22,18 @@
 namespace scr::cli {
 namespace {
 
-std::atomic<bool> g_interrupted{false};
-void on_sigint(int) { g_interrupted = true; }
+// SIGINT (Ctrl-C) and SIGTERM (what schedulers and `docker stop` send): the run writes a checkpoint and ends.
+std::atomic<int> g_signal{0};
+void on_stop_signal(int signal) { g_signal = signal; }
 
 int cmd_train(int argc, char** argv) {
   TrainOptions cpu = TrainOptions::preset_options("cpu");
   Args args("train",
             "Train the full-frame Coordinate CNN for one scene (Adam, masked Euclidean loss, 2D + 3D augmentation).");
   args.option("scene", "DIR", "scene folder (7-Scenes layout)")
-      .option("out", "MODEL_DIR", "model folder: model.json, weights.pt, checkpoint.pt, metrics.jsonl")
+      .option("out", "MODEL_DIR",
+              "model folder: model.json, weights.pt, checkpoint.pt, train_state.json (the latest checkpoint set, "
+              "checkpoint-STEP/, named by checkpoint.json), metrics.jsonl")
       .option("preset", "NAME",
               "paper (the paper's schedule: width 1, 640x480, batch 16, 800 epochs) or cpu (minutes on a laptop CPU, "
               "see docs/training.md)",
@@ -38,6 +42,9 @@ int cmd_train(int argc, char** argv) {
               "training config JSON applied over the preset (keys as in the saved model.json 'train')")
       .flag("no-augment", "train without augmentation (the paper's 'noaug' ablation)")
       .flag("resume", "continue from MODEL_DIR's checkpoint (same step, schedule and optimiser state)")
+      .flag("force",
+            "a new run into a MODEL_DIR that holds a model replaces it (without --force or --resume that is an "
+            "error)")
       .option("init", "MODEL_DIR",
               "start a new run from this model's weights, BatchNorm statistics and scene centre (same width and "
               "BatchNorm; the input size may differ; ignored by --resume once a checkpoint exists)")
@@ -68,14 +75,16 @@ int cmd_train(int argc, char** argv) {
             "print the training options the preset, --config and flags resolve to (JSON, as --config reads it and "
             "model.json saves it) and exit; needs no --scene or --out");
   add_scene_options(args, false);
-  char note[512];
-  std::snprintf(note, sizeof note,
-                "Ctrl-C writes a checkpoint and exits; --resume continues. cpu preset: width %.2g%s, %d of 7 levels, "
-                "%dx%d, batch %d over %d replicas of %d thread(s), %d steps, Adam %.2g with cosine decay, precision "
-                "%s (this CPU: %s), augmentation ranges of its own (docs/training.md).",
-                cpu.width, cpu.batch_norm ? " with BatchNorm" : "", cpu.levels, cpu.input_width, cpu.input_height,
-                cpu.batch_size, cpu.replicas, cpu.torch_threads, cpu.max_steps, cpu.learning_rate,
-                cpu.precision.c_str(), resolve_precision(cpu.precision, "cpu").c_str());
+  char note[640];
+  std::snprintf(
+      note, sizeof note,
+      "Ctrl-C (SIGINT) or SIGTERM writes a checkpoint and exits; --resume continues. One run at a time "
+      "writes a MODEL_DIR (a second is an error naming the first's PID). cpu preset: width %.2g%s, %d of 7 levels, "
+      "%dx%d, batch %d over %d replicas of %d thread(s), %d steps, Adam %.2g with cosine decay, precision "
+      "%s (this CPU: %s), augmentation ranges of its own (docs/training.md).",
+      cpu.width, cpu.batch_norm ? " with BatchNorm" : "", cpu.levels, cpu.input_width, cpu.input_height, cpu.batch_size,
+      cpu.replicas, cpu.torch_threads, cpu.max_steps, cpu.learning_rate, cpu.precision.c_str(),
+      resolve_precision(cpu.precision, "cpu").c_str());
   args.note(note);
   if (!args.parse(argc, argv)) return 0;
   TrainOptions o = TrainOptions::preset_options(args.get("preset"));
@@ -111,19 +120,22 @@ int cmd_train(int argc, char** argv) {
   req.scene = scene_options_from(args);
   req.out_dir = args.get("out");
   req.resume = args.has("resume");
+  req.force = args.has("force");
   req.init_model = args.get("init");
   req.options = o;
 
   TrainingSession session(req);
-  std::signal(SIGINT, on_sigint);
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
   session.start();
   std::unique_ptr<ProgressBar> bar;
   int rc = 0;
   bool done = false;
   bool stop_sent = false;
   while (!done) {
-    if (g_interrupted && !stop_sent) {
-      std::fprintf(stderr, "\ninterrupted: writing a checkpoint (resume with --resume)\n");
+    if (const int signal = g_signal; signal != 0 && !stop_sent) {
+      std::fprintf(stderr, "\n%s: writing a checkpoint (resume with --resume)\n",
+                   signal == SIGTERM ? "terminated (SIGTERM)" : "interrupted");
       session.stop();
       stop_sent = true;
     }
@@ -175,7 +187,7 @@ int cmd_train(int argc, char** argv) {
         std::printf("\nstopped at step %lld of %lld; checkpoint in %s (continue with --resume)\n",
                     static_cast<long long>(ev->step), static_cast<long long>(ev->total_steps), req.out_dir.c_str());
         done = true;
-        rc = 130;
+        rc = 128 + (g_signal != 0 ? g_signal.load() : SIGINT);  // 130 after Ctrl-C, 143 after SIGTERM
         break;
       case TrainEvent::Kind::kFailed:
         std::fprintf(stderr, "\nscr train: error: %s\n", ev->message.c_str());
