@@ -187,6 +187,8 @@ TrainingAction draw_training_panel(const TrainingView& view, TrainOptions& optio
     ImGui::SetNextItemWidth(-100);
     ImGui::InputText("model folder", st.out_dir, sizeof st.out_dir);
     ImGui::Checkbox("resume from its checkpoint", &st.resume);
+    ImGui::SameLine();
+    ImGui::Checkbox("replace the model it holds", &st.replace);
     ImGui::EndDisabled();
     ImGui::EndTabItem();
   }

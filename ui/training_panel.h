@@ -34,6 +34,7 @@ struct TrainingPanelState {
   int preset = 1;             // 0 paper, 1 cpu (the combo's index)
   char out_dir[1024] = {};    // the model folder the run writes
   bool resume = false;        // continue from out_dir's checkpoint
+  bool replace = false;       // a new run may replace the model out_dir holds (scr train --force)
   char model_dir[1024] = {};  // a model folder to load for browsing
   char copy_dir[1024] = {};   // where "copy checkpoint" puts the latest checkpoint
 };

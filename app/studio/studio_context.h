@@ -27,6 +27,7 @@ struct StudioOptions {
   int train_steps = 0;                      // --train-steps N (max_steps; 0: the preset's)
   std::vector<std::string> train_settings;  // --train-set KEY=VALUE, in order, over the preset and --train-config
   fs::path train_out;                       // --train-out DIR (default: <cache>/studio/<scene>-model)
+  bool train_force = false;                 // --train-force: the run may replace the model its folder holds
   int64_t point_budget = 300000;            // --points N
   std::string device = "auto";              // --device for models
   fs::path recent_file;                     // default: $XDG_CONFIG_HOME/scr/recent.json

@@ -150,6 +150,11 @@ std::vector<StudioFlag> make_flags() {
   v.push_back(path_flag(
       "train-out", "DIR", kGeneral, "the run's model folder (default <cache>/studio/<scene>-model)",
       +[](S& s) -> fs::path& { return s.app.train_out; }));
+  v.push_back(bool_flag(
+      "train-force", kGeneral,
+      "a new run may replace the model its folder holds (as `scr train --force`; the training tab's "
+      "\"replace\")",
+      +[](S& s) -> bool& { return s.app.train_force; }));
   {
     StudioFlag f{"panel", "NAME", kGeneral,
                  "what the window shows: all | scene | images | 3d | " + ui::tool_names(" | ") +

@@ -55,6 +55,7 @@ void TrainingTool::start() {
   if (o.train_steps > 0) t.max_steps = o.train_steps;
   if (!o.train_out.empty()) set_text(state_.out_dir, sizeof state_.out_dir, o.train_out.string());
   if (!o.model_dir.empty()) set_text(state_.model_dir, sizeof state_.model_dir, o.model_dir);
+  state_.replace = o.train_force;
 }
 
 void TrainingTool::on_scene_opened() {
@@ -112,6 +113,7 @@ void TrainingTool::start_training() {
   req.options = ctx_.train_options;
   req.out_dir = state_.out_dir[0] ? fs::path(state_.out_dir) : default_model_dir(ctx_.summary.name);
   req.resume = state_.resume;
+  req.force = state_.replace;  // else a folder that holds a model is refused (the session's message says so)
   try {
     req.options.check();
     device_ = resolve_device(req.options.device);
