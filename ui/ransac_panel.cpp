@@ -18,29 +18,38 @@ ImU32 heat(float t) {
   return IM_COL32(c[0], c[1], c[2], 255);
 }
 
+// The solver's fields from its registry (solver_fields(): the keys, ranges and help of `scr`'s flags), the
+// paper's symbol first; then the base seed. threads is left out: it does not change a pose.
 bool edit_solver(SolverOptions& o, uint64_t& base_seed) {
   bool changed = false;
   ImGui::PushItemWidth(90);
-  changed |= ImGui::InputInt("K hypotheses", &o.hypotheses, 16, 64);
-  ImGui::SameLine();
-  changed |= ImGui::InputDouble("tau px", &o.inlier_threshold_px, 1, 5, "%.3g");
+  int shown = 0;
+  for (const SolverField& f : solver_fields()) {
+    if (std::string(f.key) == "threads") continue;
+    if (shown++ % 3 != 0) ImGui::SameLine();
+    const std::string label = std::string(f.symbol[0] ? f.symbol : f.flag) + " " + f.key;
+    double v = f.get(o);
+    bool edited = false;
+    if (f.integer) {
+      int i = static_cast<int>(v);
+      edited = ImGui::InputInt(label.c_str(), &i);
+      v = i;
+    } else {
+      edited = ImGui::InputDouble(label.c_str(), &v, 1, 5, "%.3g");
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (--%s, in [%g, %g])", f.help, f.flag, f.lo, f.hi);
+    if (edited) {
+      f.set(o, std::clamp(v, f.lo, f.hi), f.key);
+      changed = true;
+    }
+  }
   ImGui::SameLine();
   int seed = static_cast<int>(base_seed);
   if (ImGui::InputInt("seed", &seed)) {
     base_seed = static_cast<uint64_t>(std::max(0, seed));
     changed = true;
   }
-  changed |= ImGui::InputInt("R steps", &o.refinement_steps);
-  ImGui::SameLine();
-  changed |= ImGui::InputInt("P max inliers", &o.refinement_max_inliers, 10, 100);
-  ImGui::SameLine();
-  changed |= ImGui::InputInt("Q min inliers", &o.refinement_min_inliers, 10, 100);
   ImGui::PopItemWidth();
-  o.hypotheses = std::clamp(o.hypotheses, 1, 100000);
-  o.inlier_threshold_px = std::clamp(o.inlier_threshold_px, 0.1, 1000.0);
-  o.refinement_steps = std::clamp(o.refinement_steps, 0, 1000);
-  o.refinement_max_inliers = std::clamp(o.refinement_max_inliers, 3, 1000000);
-  o.refinement_min_inliers = std::clamp(o.refinement_min_inliers, 3, 1000000);
   return changed;
 }
 
