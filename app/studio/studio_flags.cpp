@@ -392,6 +392,7 @@ bool parse_studio_flags(int argc, char** argv, StudioSettings& s) {
   if (s.bench && !s.shell.screenshot.empty()) throw UsageError("--bench and --screenshot do not go together");
   if (s.bench && s.app.scene_dir.empty()) throw UsageError("--bench needs --scene");
   if (s.bench && !s.points_given) s.app.point_budget = 1000000;
+  if (s.bench) s.app.train_force = true;  // the bench trains into its --train-out again and again
   if ((s.app.inspect_row >= 0 || !s.app.export_figures.empty()) && !s.app.evaluate)
     throw UsageError("--inspect-row and --export-figures need --evaluate");
   if (!s.tool_given && s.app.panel.kind == ui::PanelChoice::Kind::kTool) s.app.tool = s.app.panel.tool;

@@ -8,6 +8,7 @@
 // choices. Every error names the field (or the flag, or the file) and what it allows.
 #pragma once
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -27,6 +28,8 @@ enum class FieldType { kInt, kU64, kDouble, kBool, kText };
 // A number for messages: integers as integers (2000000000, not 2e+09), others with 6 significant digits.
 inline std::string format_number(double v) {
   if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
+  if (std::isfinite(v) && v == std::floor(v) && v > 0 && v < 18446744073709551616.0)  // below 2^64: all digits
+    return std::to_string(static_cast<unsigned long long>(v));
   std::ostringstream os;
   os << v;
   return os.str();
@@ -122,7 +125,8 @@ struct OptionField {
 
   void set_u64(S& s, uint64_t x, bool overflow, const std::string& name) const {
     if (overflow || static_cast<double>(x) < lo || static_cast<double>(x) > hi)
-      throw Error(name + ": out of range (expected " + allowed() + ")");
+      throw Error(name + ": " + (overflow ? std::string("the value") : std::to_string(x)) +
+                  " is out of range (expected " + allowed() + ")");
     s.*u64_field = x;
   }
 
@@ -143,7 +147,7 @@ struct OptionField {
         char* end = nullptr;
         errno = 0;
         const unsigned long long x = std::strtoull(t.c_str(), &end, 10);
-        if (t.empty() || *end || t[0] == '-' || t[0] == '+')
+        if (t.empty() || *end || !std::isdigit(static_cast<unsigned char>(t[0])))  // (strtoull takes " -1")
           throw Error(name + ": '" + t + "' is not a non-negative integer (expected " + allowed() + ")");
         set_u64(s, x, errno == ERANGE, name);
         return;

@@ -63,7 +63,7 @@ const std::vector<OptionField<TrainOptions>>& train_option_fields() {
                    "test frames used by validation"),
       int_field<T>("checkpoint_every", "checkpoint-every", "", 1, 100000000, &T::checkpoint_every,
                    "steps between checkpoints (also on stop and at the end)"),
-      u64_field<T>("seed", "seed", 0, 18446744073709551615.0, &T::seed,
+      u64_field<T>("seed", "seed", 0, 18446744073709549568.0, &T::seed,  // the largest double below 2^64
                    "seed of initialisation, frame order and augmentation"),
       text_field<T>("device", "device", "cpu|cuda|auto", &T::device, "cpu | cuda | auto (cuda when available)"),
   };
@@ -142,19 +142,21 @@ Json TrainOptions::to_json() const {
 
 void TrainOptions::merge_json(const Json& j, const std::string& where) {
   if (!j.is_object()) fail(where, "training config must be a JSON object");
-  fields_merge_json(train_option_fields(), j, *this, where, {"augmentation"});
+  TrainOptions o = *this;  // all or nothing: a bad key leaves these options as they were
+  fields_merge_json(train_option_fields(), j, o, where, {"augmentation"});
   if (j.contains("augmentation") && !j["augmentation"].is_null()) {
     // Over the options so far (the preset's), like every other key: a config naming one range keeps the rest.
     if (!j["augmentation"].is_object()) fail(where, "augmentation: must be a JSON object");
-    Json merged = augmentation.to_json();
+    Json merged = o.augmentation.to_json();
     merged.update(j["augmentation"]);
-    augmentation = AugmentOptions::from_json(merged, where + ": augmentation");
+    o.augmentation = AugmentOptions::from_json(merged, where + ": augmentation");
   }
   try {
-    check();
+    o.check();
   } catch (const Error& e) {
     fail(where, e.what());
   }
+  *this = o;
 }
 
 int64_t TrainOptions::total_steps(int64_t frames) const {

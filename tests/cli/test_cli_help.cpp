@@ -10,6 +10,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "common/test_support.h"
 #include "core/json_io.h"
@@ -61,24 +62,29 @@ TEST(cli, every_command_has_a_help_without_duplicate_options) {
 
 // Numbers a flag cannot hold are usage errors (exit 2) naming the flag, not a silent wrap-around or infinity.
 TEST(cli, out_of_range_numbers_are_usage_errors_naming_the_flag) {
-  for (const std::string& args :
-       {std::string("train --print-config --steps 99999999999"), std::string("train --print-config --lr 1e999"),
-        std::string("train --print-config --seed 99999999999999999999999"),
-        std::string("localize --oracle --scene /nonexistent --hypotheses -99999999999")}) {
+  std::vector<std::string> cases = {"localize --oracle --scene /nonexistent --hypotheses -99999999999"};
+#ifdef SCR_TEST_TRAIN_COMMANDS  // scr train exists (built with LibTorch)
+  for (const char* c : {"train --print-config --steps 99999999999", "train --print-config --lr 1e999",
+                        "train --print-config --seed 99999999999999999999999"})
+    cases.push_back(c);
+#endif
+  for (const std::string& args : cases) {
     auto [rc, text] = capture(scr_command() + " " + args);
     EXPECT_EQ(rc, 2) << args << ":\n" << text;
     const std::string flag = args.substr(args.rfind("--"), args.rfind(' ') - args.rfind("--"));
     EXPECT_NE(text.find("option " + flag), std::string::npos) << args << ":\n" << text;
     EXPECT_NE(text.find("out of range"), std::string::npos) << args << ":\n" << text;
   }
+#ifdef SCR_TEST_TRAIN_COMMANDS
   auto [rc, text] = capture(scr_command() + " train --print-config --steps 2000000000");  // max_steps's largest
   EXPECT_EQ(rc, 0) << text;
+#endif
 }
 
 // The solver's flags come from its registry (solver_fields): each is listed with the struct's default, and
 // a value outside its range is a usage error naming the flag.
 TEST(cli, solver_flags_come_from_the_registry) {
-  auto [rc, help] = capture(scr_command() + " eval --help");
+  auto [rc, help] = capture(scr_command() + " localize --help");  // (eval needs LibTorch; localize not)
   ASSERT_EQ(rc, 0) << help;
   for (const char* line : {"--hypotheses K", "--tau PX", "--refinement-steps R", "--refinement-inliers P",
                            "--refinement-min-inliers Q", "--threads N"})

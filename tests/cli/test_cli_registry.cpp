@@ -103,5 +103,22 @@ TEST(cli, config_values_of_the_wrong_kind_are_errors_naming_the_key) {
   }
 }
 
+// A bad config changes nothing (all or nothing), and seeds at the edge of 64 bits are errors, not wrap-arounds.
+TEST(cli, a_bad_config_changes_nothing_and_seeds_do_not_wrap) {
+  TrainOptions o = TrainOptions::preset_options("cpu");
+  const Json before = o.to_json();
+  EXPECT_THROW(o.merge_json(Json{{"batch_size", 8}, {"width", "wide"}}, "c.json"), Error);
+  EXPECT_EQ(o.to_json(), before);
+  EXPECT_THROW(o.merge_json(Json::parse(R"({"seed": 18446744073709551616})"), "c.json"), Error);
+  const OptionField<TrainOptions>* seed = find_field(train_option_fields(), "seed");
+  ASSERT_TRUE(seed);
+  EXPECT_THROW(seed->set_text(o, " -1", "--seed"), Error);
+  EXPECT_THROW(seed->set_text(o, "99999999999999999999999", "--seed"), Error);
+  seed->set_text(o, "12345678901234567", "--seed");
+  EXPECT_EQ(o.seed, 12345678901234567ull);
+  EXPECT_THROW(o.merge_json(Json{{"seed", -1}}, "c.json"), Error);
+  EXPECT_THROW(o.merge_json(Json{{"seed", 2.5}}, "c.json"), Error);
+}
+
 }  // namespace
 }  // namespace scr

@@ -133,6 +133,15 @@ TEST(studio, every_flag_reads_back_into_its_options) {
     }
   }
   EXPECT_GE(checked, 33);
+  // The rules between flags are usage errors too.
+  for (const char* bad :
+       {"--inspect-row 0", "--export-figures /tmp/x", "--bench", "--bench --scene /x --screenshot s.png"}) {
+    int rc = 0;
+    std::string text;
+    print_options(bad, &rc, &text);
+    EXPECT_EQ(rc, 2) << bad << ":\n" << text;
+  }
+  EXPECT_EQ(print_options("--bench --scene /x")["train-force"], true) << "the bench retrains into its folder";
   // -h is --help; an unknown flag is a usage error naming it.
   auto [rc_h, h] = capture(studio() + " -h 2>&1");
   EXPECT_EQ(rc_h, 0) << h;
