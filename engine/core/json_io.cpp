@@ -8,7 +8,7 @@ Json load_json_file(const fs::path& path) {
   std::string text = read_file_text(path);
   try {
     return Json::parse(text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, and out_of_range for a number like 1e999
     fail(path.string(), std::string("invalid JSON: ") + e.what());
   }
 }

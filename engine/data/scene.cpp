@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/option_fields.h"
 #include "core/options.h"
 #include "data/image_io.h"
 #include "data/registration.h"
@@ -27,8 +28,14 @@ PinholeCamera parse_intrinsics_file(const fs::path& path, PinholeCamera base) {
   std::istringstream in(read_file_text(path));
   double fx, fy, cx, cy;
   if (!(in >> fx >> fy >> cx >> cy)) fail(path.string(), "expected four numbers: fx fy cx cy (pixels)");
-  if (!(fx > 0 && fy > 0 && std::isfinite(cx) && std::isfinite(cy)))
-    fail(path.string(), "focal lengths must be positive");
+  // The bounds of a scene config's camera (scene_config.cpp): focal lengths in [1, 1e6] px, principal point in
+  // [-1e5, 1e5] px. 1e300 or inf would give no valid pixel and "nan cm" further on.
+  if (!(fx >= 1 && fx <= 1e6 && fy >= 1 && fy <= 1e6))
+    fail(path.string(),
+         "focal lengths must be in [1, 1000000] px, found fx " + format_number(fx) + ", fy " + format_number(fy));
+  if (!(cx >= -1e5 && cx <= 1e5 && cy >= -1e5 && cy <= 1e5))
+    fail(path.string(), "principal point must be in [-100000, 100000] px, found cx " + format_number(cx) + ", cy " +
+                            format_number(cy));
   base.fx = fx;
   base.fy = fy;
   base.cx = cx;
@@ -61,12 +68,15 @@ Scene Scene::open(const fs::path& dir, const SceneOptions& options) {
   Scene s;
   s.options_ = options;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) fail(dir.string(), "scene folder not found (or not a folder)");
+  const bool is_dir = fs::is_directory(dir, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    fail(dir.string(), "cannot open the scene folder (" + ec.message() + ")");
+  if (!is_dir) fail(dir.string(), "scene folder not found (or not a folder)");
   s.dir_ = fs::absolute(dir).lexically_normal();
   if (s.dir_.filename().empty()) s.dir_ = s.dir_.parent_path();
 
   fs::path config_file = options.config_file;
-  if (config_file.empty() && fs::exists(s.dir_ / "scr_scene.json")) config_file = s.dir_ / "scr_scene.json";
+  if (config_file.empty() && fs::exists(s.dir_ / "scr_scene.json", ec)) config_file = s.dir_ / "scr_scene.json";
   if (!config_file.empty()) s.config_ = SceneConfig::load(config_file);
   if (!options.registration.empty()) s.config_.registration = registration_from_string(options.registration);
 
@@ -75,7 +85,11 @@ Scene Scene::open(const fs::path& dir, const SceneOptions& options) {
     std::vector<std::string> named = read_split_file(split_path);
     for (const std::string& seq : named) {
       fs::path seq_dir = s.dir_ / seq;
-      if (!fs::is_directory(seq_dir)) {
+      std::error_code ec;
+      const bool is_dir = fs::is_directory(seq_dir, ec);
+      if (ec && ec != std::errc::no_such_file_or_directory)  // a symlink loop, no permission
+        fail(seq_dir.string(), "cannot open the sequence folder (" + ec.message() + ")");
+      if (!is_dir) {
         std::string msg = split_path.string() + ": names " + seq + " but " + seq_dir.string() + " does not exist";
         if (!options.skip_bad_frames) throw Error(msg);
         log_warn(msg, " (skipped)");
@@ -83,15 +97,27 @@ Scene Scene::open(const fs::path& dir, const SceneOptions& options) {
       }
       seqs.push_back(seq);
       static const std::regex kColor(R"(^frame-(\d+)\.color\.(png|jpg)$)");
-      for (const auto& entry : fs::directory_iterator(seq_dir)) {
+      fs::directory_iterator it(seq_dir, ec), end;
+      for (; !ec && it != end; it.increment(ec)) {
         std::smatch m;
-        std::string fname = entry.path().filename().string();
+        std::string fname = it->path().filename().string();
         if (!std::regex_match(fname, m, kColor)) continue;
         std::string ext = ".color." + m[2].str();
         if (s.color_ext_.empty()) s.color_ext_ = s.config_.color_extension.empty() ? ext : s.config_.color_extension;
         if (ext != s.color_ext_) continue;
-        frames.push_back({seq, std::stoi(m[1])});
+        // A frame number must fit FrameId's int (7-Scenes: 6 digits). A stray file with a larger number is
+        // not a frame of this scene: skipped with a warning that names it, so one odd file does not make the
+        // scene unopenable.
+        const std::string digits = m[1].str();
+        const size_t nz = std::min(digits.find_first_not_of('0'), digits.size());
+        if (digits.size() - nz > 9) {
+          log_warn(it->path().string(), ": frame number ", digits,
+                   " is too large (at most 999999999): not a frame (skipped)");
+          continue;
+        }
+        frames.push_back({seq, std::stoi(digits.substr(nz).empty() ? "0" : digits.substr(nz))});
       }
+      if (ec) fail(seq_dir.string(), "cannot list the sequence folder (" + ec.message() + ")");
     }
     std::sort(frames.begin(), frames.end());
     if (frames.empty())

@@ -1,7 +1,9 @@
 #include "data/scene_config.h"
 
 #include "core/error.h"
+#include "core/option_fields.h"
 #include "core/options.h"
+#include "data/seven_scenes_files.h"
 
 namespace scr {
 
@@ -18,20 +20,39 @@ Json rigid_to_json(const Rigid3& transform) {
 
 namespace {
 
+// A camera's keys, read strictly (core/option_fields.h): width and height integral in [8, 16384] (not 640.9,
+// not true, not 1e20), focal lengths in [1, 1e6] px, principal point in [-1e5, 1e5] px; what check() allows.
+const std::vector<OptionField<PinholeCamera>>& camera_fields() {
+  static const std::vector<OptionField<PinholeCamera>> fields = {
+      int_field<PinholeCamera>("width", "", "px", 8, 16384, &PinholeCamera::width, "image width"),
+      int_field<PinholeCamera>("height", "", "px", 8, 16384, &PinholeCamera::height, "image height"),
+      number_field<PinholeCamera>("fx", "", "px", 1, 1e6, &PinholeCamera::fx, "focal length, x"),
+      number_field<PinholeCamera>("fy", "", "px", 1, 1e6, &PinholeCamera::fy, "focal length, y"),
+      number_field<PinholeCamera>("cx", "", "px", -1e5, 1e5, &PinholeCamera::cx, "principal point, x"),
+      number_field<PinholeCamera>("cy", "", "px", -1e5, 1e5, &PinholeCamera::cy, "principal point, y"),
+  };
+  return fields;
+}
+
+const std::vector<OptionField<SceneConfig>>& scene_config_fields() {
+  static const std::vector<OptionField<SceneConfig>> fields = {
+      number_field<SceneConfig>("depth_unit_m", "", "m", 1e-6, 1.0, &SceneConfig::depth_unit_m,
+                                "metres per depth PNG unit"),
+      text_field<SceneConfig>("color_extension", "", "", &SceneConfig::color_extension,
+                              ".color.png, .color.jpg or empty"),
+      text_field<SceneConfig>("description", "", "", &SceneConfig::description, "free text"),
+  };
+  return fields;
+}
+
 PinholeCamera camera_from_json(const Json& j, PinholeCamera c, const std::string& where) {
   if (!j.is_object()) fail(where, "camera must be an object {width, height, fx, fy, cx, cy}");
-  bool had_size = j.contains("width") || j.contains("height");
-  json_get(j, "width", c.width, where);
-  json_get(j, "height", c.height, where);
-  json_get(j, "fx", c.fx, where);
-  json_get(j, "fy", c.fy, where);
+  auto given = [&](const char* key) { return j.contains(key) && !j[key].is_null(); };
+  const bool had_size = given("width") || given("height");
+  fields_merge_json(camera_fields(), j, c, where);
   // Principal point defaults to the image centre when the size is given without it.
-  if (had_size) {
-    c.cx = c.width / 2.0;
-    c.cy = c.height / 2.0;
-  }
-  json_get(j, "cx", c.cx, where);
-  json_get(j, "cy", c.cy, where);
+  if (had_size && !given("cx")) c.cx = c.width / 2.0;
+  if (had_size && !given("cy")) c.cy = c.height / 2.0;
   return c;
 }
 
@@ -88,14 +109,10 @@ Json SceneConfig::to_json() const {
 SceneConfig SceneConfig::from_json(const Json& j, const std::string& where) {
   SceneConfig c;
   if (!j.is_object()) fail(where, "scene config must be a JSON object");
-  static const char* const kKeys[] = {"registration", "color",           "depth",      "color_from_depth",
-                                      "depth_unit_m", "color_extension", "description"};
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    bool known = false;
-    for (const char* k : kKeys) known = known || it.key() == k;
-    if (!known) fail(where, "unknown key '" + it.key() + "'");
-  }
+  fields_merge_json(scene_config_fields(), j, c, where, {"registration", "color", "depth", "color_from_depth"});
   if (j.contains("registration")) {
+    if (!j["registration"].is_string())
+      fail(where, "registration: " + j["registration"].dump() + " is not text ('calibrated' or 'none')");
     try {
       c.registration = registration_from_string(j["registration"].get<std::string>());
     } catch (const std::exception& e) {
@@ -110,22 +127,26 @@ SceneConfig SceneConfig::from_json(const Json& j, const std::string& where) {
     if (j.contains("depth") && !j.contains("color")) c.color = c.depth;
   }
   if (j.contains("color_from_depth")) {
+    // A 4x4 array of finite numbers, last row 0 0 0 1, |t| within the pose bound; the rotation is checked
+    // by check().
     const Json& rows = j["color_from_depth"];
+    const std::string bad = "color_from_depth must be a 4x4 array of numbers (an array of 4 rows of 4)";
+    if (!rows.is_array() || rows.size() != 4) fail(where, bad);
     Eigen::Matrix4d m;
-    try {
-      if (rows.size() != 4) throw Error("need 4 rows");
-      for (int r = 0; r < 4; ++r) {
-        if (rows[r].size() != 4) throw Error("need 4 columns");
-        for (int k = 0; k < 4; ++k) m(r, k) = rows[r][k].get<double>();
+    for (int r = 0; r < 4; ++r) {
+      if (!rows[r].is_array() || rows[r].size() != 4) fail(where, bad);
+      for (int k = 0; k < 4; ++k) {
+        if (!rows[r][k].is_number()) fail(where, bad + ", found " + rows[r][k].dump());
+        m(r, k) = rows[r][k].get<double>();
       }
-    } catch (const std::exception& e) {
-      fail(where, std::string("color_from_depth must be a 4x4 array of numbers (") + e.what() + ")");
     }
+    if (!m.allFinite()) fail(where, "color_from_depth: entries must be finite");
+    if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
+      fail(where, "color_from_depth: the last row must be 0 0 0 1");
+    if (m.topRightCorner<3, 1>().cwiseAbs().maxCoeff() > kMaxPoseTranslationM)
+      fail(where, "color_from_depth: translation beyond 1000000 m");
     c.color_from_depth = Rigid3::from_matrix(m);
   }
-  json_get(j, "depth_unit_m", c.depth_unit_m, where);
-  json_get(j, "color_extension", c.color_extension, where);
-  json_get(j, "description", c.description, where);
   try {
     c.check();
   } catch (const Error& e) {

@@ -10,19 +10,31 @@
 namespace scr {
 namespace {
 
-// Splits on spaces, tabs, CR and LF.
-std::vector<std::string> tokens(const std::string& text) {
-  std::vector<std::string> out;
+struct Token {
+  std::string text;
+  int line;  // 1-based
+};
+
+// Splits on spaces, tabs, CR and LF; each token knows its line.
+std::vector<Token> tokens(const std::string& text) {
+  std::vector<Token> out;
   std::string cur;
+  int line = 1;
   for (char c : text) {
     if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
-      if (!cur.empty()) out.push_back(std::move(cur)), cur.clear();
+      if (!cur.empty()) out.push_back({std::move(cur), line}), cur.clear();
+      if (c == '\n') ++line;
     } else {
       cur.push_back(c);
     }
   }
-  if (!cur.empty()) out.push_back(cur);
+  if (!cur.empty()) out.push_back({cur, line});
   return out;
+}
+
+// A UTF-8 byte order mark (EF BB BF), which some Windows editors put at the start of a text file.
+std::string without_bom(const std::string& text) {
+  return text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? text.substr(3) : text;
 }
 
 std::string trim(const std::string& s) {
@@ -34,23 +46,31 @@ std::string trim(const std::string& s) {
 
 }  // namespace
 
-Rigid3 parse_pose_text(const std::string& text, const std::string& name, const PoseFileOptions& options) {
-  std::vector<std::string> t = tokens(text);
+Rigid3 parse_pose_text(const std::string& raw_text, const std::string& name, const PoseFileOptions& options) {
+  const std::vector<Token> t = tokens(without_bom(raw_text));
+  auto where = [&](const Token& tok) { return name + ":" + std::to_string(tok.line); };
+  // Each entry a number first, so that a file in another format says what it found ("1,0,0,0" has 4 tokens).
+  std::vector<double> v(t.size());
+  for (size_t i = 0; i < t.size(); ++i) {
+    const char* s = t[i].text.c_str();
+    char* end = nullptr;
+    v[i] = std::strtod(s, &end);
+    if (end != s && (*end == ',' || *end == ';'))
+      fail(where(t[i]),
+           std::string("expected 16 numbers separated by spaces or tabs, found '") + *end + "' in '" + t[i].text + "'");
+    if (end == s || *end != '\0')
+      fail(where(t[i]), "'" + t[i].text + "' is not a number (entry " + std::to_string(i + 1) + ")");
+    if (!std::isfinite(v[i]))
+      fail(where(t[i]), "entry " + std::to_string(i + 1) + " is " + t[i].text + " (not finite)");
+  }
   if (t.size() != 16)
     fail(name, "a pose file holds 16 numbers (a 4x4 matrix), found " + std::to_string(t.size()) +
                    (t.size() < 16 ? " (truncated?)" : ""));
   Eigen::Matrix4d m;
-  for (int i = 0; i < 16; ++i) {
-    const char* s = t[i].c_str();
-    char* end = nullptr;
-    double v = std::strtod(s, &end);
-    if (end == s || *end != '\0') fail(name, "'" + t[i] + "' is not a number (entry " + std::to_string(i + 1) + ")");
-    if (!std::isfinite(v)) fail(name, "entry " + std::to_string(i + 1) + " is " + t[i] + " (not finite)");
-    m(i / 4, i % 4) = v;
-  }
+  for (int i = 0; i < 16; ++i) m(i / 4, i % 4) = v[i];
   Eigen::RowVector4d last = m.row(3);
   if ((last - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
-    fail(name, "last row of the pose matrix must be 0 0 0 1");
+    fail(where(t[12]), "last row of the pose matrix must be 0 0 0 1");
   Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
   double err = orthonormality_error(r);
   if (err > options.max_orthonormality_error || r.determinant() <= 0) {
@@ -59,6 +79,15 @@ Rigid3 parse_pose_text(const std::string& text, const std::string& name, const P
                   "rotation is not a rotation (max |singular value - 1| = %.3g, det = %.3g; accepted: %.3g)", err,
                   r.determinant(), options.max_orthonormality_error);
     fail(name, buf);
+  }
+  for (int row = 0; row < 3; ++row) {
+    const double x = m(row, 3);
+    if (std::abs(x) > kMaxPoseTranslationM) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "translation %.6g m is beyond %.0f m (not a camera pose)", x,
+                    kMaxPoseTranslationM);
+      fail(where(t[row * 4 + 3]), buf);
+    }
   }
   return Rigid3(nearest_rotation(r), m.topRightCorner<3, 1>());
 }
@@ -93,7 +122,7 @@ std::string sequence_folder_name(int sequence_number) {
 
 std::vector<std::string> parse_split_text(const std::string& text, const std::string& name) {
   std::vector<std::string> out;
-  std::istringstream in(text);
+  std::istringstream in(without_bom(text));
   std::string line;
   int line_no = 0;
   while (std::getline(in, line)) {

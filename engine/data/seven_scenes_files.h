@@ -1,5 +1,6 @@
 // The small text files of a 7-Scenes scene: pose files (4x4 camera-to-world, metres) and split files
-// (lines "sequenceN" meaning folder seq-0N). Spaces, tabs, CRLF, blank lines and '#' comments are accepted.
+// (lines "sequenceN" meaning folder seq-0N). Spaces, tabs, CRLF, blank lines, '#' comments and a leading UTF-8
+// byte order mark are accepted.
 #pragma once
 
 #include <string>
@@ -16,7 +17,13 @@ struct PoseFileOptions {
   double max_orthonormality_error = 2e-3;
 };
 
-// Parses "16 numbers, row-major, last row 0 0 0 1" into world_from_cam. `name` is used in errors.
+// A pose's translation beyond this (metres, each coordinate) is not a camera pose: rejected (1e300 would give
+// infinite scene coordinates). 7-Scenes' rooms span a few metres.
+constexpr double kMaxPoseTranslationM = 1e6;
+
+// Parses "16 numbers, row-major, last row 0 0 0 1" into world_from_cam: every entry finite, the rotation within
+// options' tolerance, |t| <= kMaxPoseTranslationM. `name` is used in errors ("<name>:<line>: ..." where the
+// problem has a line).
 Rigid3 parse_pose_text(const std::string& text, const std::string& name, const PoseFileOptions& options = {});
 Rigid3 read_pose_file(const fs::path& path, const PoseFileOptions& options = {});
 // Writes the 4x4 matrix in 7-Scenes' layout (tab-separated rows, 17 significant digits, LF).

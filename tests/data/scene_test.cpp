@@ -274,7 +274,7 @@ TEST(data, scene_config_json_round_trip_and_errors) {
             std::string::npos);
   EXPECT_NE(error_of([] {
               SceneConfig::from_json(Json{{"color", {{"fx", -3}}}}, "scene.json");
-            }).find("color.fx"),
+            }).find("color: key 'fx'"),
             std::string::npos);
   // Registered depth with one camera given: it is both.
   SceneConfig one = SceneConfig::from_json(
