@@ -1,5 +1,6 @@
 // Network commands: scr train, scr eval, scr bench net. Built only with LibTorch (SCR_WITH_TORCH).
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -21,6 +22,14 @@
 
 namespace scr::cli {
 namespace {
+
+// "12.3 cm", or "n/a" where the value is not finite (a mean over no pixel, a median over no frame).
+std::string cm_or_na(double metres) {
+  if (!std::isfinite(metres)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f cm", 100 * metres);
+  return buf;
+}
 
 // SIGINT (Ctrl-C) and SIGTERM (what schedulers and `docker stop` send): the run writes a checkpoint and ends.
 std::atomic<int> g_signal{0};
@@ -210,7 +219,9 @@ int cmd_eval(int argc, char** argv) {
     dump = [&](const EvaluatedFrame& f, const cv::Mat& predicted, const cv::Mat& truth) {
       const FrameId id = FrameId::parse(f.pose.frame);
       const fs::path base = dump_dir / id.sequence / id.stem();
-      fs::create_directories(base.parent_path());
+      std::error_code ec;
+      fs::create_directories(base.parent_path(), ec);
+      if (ec) fail(base.parent_path().string(), "cannot write (" + ec.message() + ")");
       write_npy(base.string() + ".pred.npy", predicted);
       write_npy(base.string() + ".gt.npy", truth);
       Json j = {{"frame", f.pose.frame},
@@ -233,12 +244,13 @@ int cmd_eval(int argc, char** argv) {
   std::printf("%s", format_summary_table({run.summary}).c_str());
   std::printf("\nscene coordinates (Table 4), %lld pixels compared:", static_cast<long long>(run.coordinates.compared));
   for (size_t k = 0; k < run.coordinates.thresholds_m.size(); ++k)
-    std::printf("  within %.0f cm: %.1f %% (mean %.1f cm)", 100 * run.coordinates.thresholds_m[k],
-                100 * run.coordinates.share_within(k), 100 * run.coordinates.mean_error_within_m(k));
+    std::printf("  within %.0f cm: %.1f %% (mean %s)", 100 * run.coordinates.thresholds_m[k],
+                100 * run.coordinates.share_within(k), cm_or_na(run.coordinates.mean_error_within_m(k)).c_str());
   std::vector<double> net_ms;
   for (const auto& f : run.frames) net_ms.push_back(f.network_ms);
-  std::printf("\nmedian per-frame coordinate error %.1f cm; network %.1f ms per frame, median (%s, %s)\n",
-              100 * run.median_coord_error_m, median(net_ms), model.device().c_str(), model.precision().c_str());
+  std::printf("\nmedian per-frame coordinate error %s; network %.1f ms per frame, median (%s, %s)\n",
+              cm_or_na(run.median_coord_error_m).c_str(), median(net_ms), model.device().c_str(),
+              model.precision().c_str());
   // Is the pose limited by the search or by the coordinates? Score the ground-truth pose like a hypothesis:
   // where a pose outside the thresholds has more inliers than the true one, no search would have done better.
   int truth_beaten = 0, wrong = 0;

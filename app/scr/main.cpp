@@ -3,6 +3,7 @@
 // 2 usage error.
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 
 #include "cli.h"
@@ -53,6 +54,10 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const scr::Error& e) {
     std::cerr << "scr " << found->name << ": error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A file system call no reader turned into a named error: still name the path and the problem.
+    std::cerr << "scr " << found->name << ": error: " << e.path1().string() << ": " << e.code().message() << "\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "scr " << found->name << ": internal error: " << e.what() << "\n";

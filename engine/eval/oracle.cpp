@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/error.h"
 #include "core/options.h"
 #include "core/rng.h"
 
@@ -127,7 +128,9 @@ OracleRun localize_oracle(const Scene& scene, const OracleOptions& options,
 }
 
 void write_oracle_report(const fs::path& dir, const OracleRun& run, const OracleOptions& options) {
-  fs::create_directories(dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) fail(dir.string(), "cannot write the report folder (" + ec.message() + ")");
   write_frames_csv(dir / "frames.csv", run.evaluations());
   write_file_atomic(dir / "summary.txt", format_summary_table({run.summary}));
   Json j;

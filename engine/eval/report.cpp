@@ -113,7 +113,14 @@ std::string format_pose_estimate(const PoseEstimate& e) {
   const Eigen::Vector3d& t = e.cam_from_world.translation;
   char buf[256];
   std::snprintf(buf, sizeof buf, " %.9f %.9f %.9f %.9f %.9f %.9f %.9f", q[0], q[1], q[2], q[3], t[0], t[1], t[2]);
-  return e.image + buf;
+  const bool quote = e.image.empty() || e.image[0] == '#' || e.image.find_first_of(" \t\"\\") != std::string::npos;
+  if (!quote) return e.image + buf;
+  std::string q_image = "\"";
+  for (char c : e.image) {
+    if (c == '"' || c == '\\') q_image += '\\';
+    q_image += c;
+  }
+  return q_image + "\"" + buf;
 }
 
 std::string format_pose_estimates(const std::vector<PoseEstimate>& estimates) {
@@ -132,10 +139,26 @@ std::vector<PoseEstimate> parse_pose_estimates(const std::string& text, const st
     if (!line.empty() && line.back() == '\r') line.pop_back();
     size_t first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream ls(line);
     PoseEstimate e;
+    size_t rest = first;
+    if (line[first] == '"') {  // a quoted name: '\"' and '\\' are escapes
+      bool closed = false;
+      for (rest = first + 1; rest < line.size(); ++rest) {
+        if (line[rest] == '\\' && rest + 1 < line.size()) {
+          e.image += line[++rest];
+        } else if (line[rest] == '"') {
+          closed = true;
+          ++rest;
+          break;
+        } else {
+          e.image += line[rest];
+        }
+      }
+      if (!closed) fail(name + ":" + std::to_string(line_no), "the image name's opening quote is not closed");
+    }
+    std::istringstream ls(line.substr(rest));
     double v[7];
-    ls >> e.image;
+    if (line[first] != '"') ls >> e.image;
     for (double& x : v) ls >> x;
     if (!ls) fail(name + ":" + std::to_string(line_no), "expected 'image qw qx qy qz tx ty tz'");
     Eigen::Vector4d q(v[0], v[1], v[2], v[3]);

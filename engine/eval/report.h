@@ -35,11 +35,13 @@ struct PoseEstimate {
   Rigid3 cam_from_world;  // world-to-camera
 };
 
-// "seq-02/frame-000190.color.png qw qx qy qz tx ty tz" with 9 decimals; no newline.
+// "seq-02/frame-000190.color.png qw qx qy qz tx ty tz" with 9 decimals; no newline. An image name that holds a
+// space, a tab, a double quote or a backslash, starts with '#' or is empty is written in double quotes, with '"'
+// and '\' escaped by a backslash: "\"my photos/a.png\" qw ...", so every line parses back.
 std::string format_pose_estimate(const PoseEstimate& estimate);
 std::string format_pose_estimates(const std::vector<PoseEstimate>& estimates);  // one line each, LF
-// Parses that format (extra columns after the 8th are ignored, '#' lines and blank lines skipped). Throws
-// scr::Error("<name>:<line>: ...") on a malformed line.
+// Parses that format (a quoted or a bare image name; extra columns after the 8th are ignored, '#' lines and
+// blank lines skipped). Throws scr::Error("<name>:<line>: ...") on a malformed line.
 std::vector<PoseEstimate> parse_pose_estimates(const std::string& text, const std::string& name);
 void write_pose_estimates(const fs::path& path, const std::vector<PoseEstimate>& estimates);
 std::vector<PoseEstimate> read_pose_estimates(const fs::path& path);
