@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <regex>
 #include <set>
@@ -140,6 +141,40 @@ TEST(cli, train_print_config_resolves_preset_config_and_flags) {
   auto [rc, text] = capture(scr_command() + " train --print-config --batch 0");
   EXPECT_NE(rc, 0) << text;
   EXPECT_NE(text.find("batch"), std::string::npos) << text;
+}
+
+// Issue 18, item 10, through the real commands: `scr eval` prints no "nan" (a mean over no pixel is "n/a"),
+// `--dump` below a regular file is a named error (tests run as root: a read-only folder would be writable),
+// and `scr localize` quotes an image path with a space in its pose line.
+TEST(cli, eval_and_localize_output_and_unwritable_dump) {
+#ifndef SCR_TEST_TRAIN_COMMANDS
+  GTEST_SKIP() << "scr was built without LibTorch (SCR_WITH_TORCH=OFF): no scr train";
+#endif
+  test::TempDir dir;
+  const fs::path scene = test::small_synthetic_scene("room", 160, 120, 4, 2);
+  const fs::path model = dir.path() / "model";
+  auto [trc, ttext] = capture(scr_command() + " train --preset cpu --steps 2 --scene '" + scene.string() + "' --out '" +
+                              model.string() + "'");
+  ASSERT_EQ(trc, 0) << ttext;
+  const std::string common = " --scene '" + scene.string() + "' --model '" + model.string() + "'";
+  auto [erc, etext] = capture(scr_command() + " eval" + common);
+  EXPECT_EQ(erc, 0) << etext;
+  EXPECT_EQ(etext.find("nan"), std::string::npos) << etext;
+  const fs::path file = dir.path() / "a_file";
+  std::ofstream(file) << "x";
+  auto [drc, dtext] = capture(scr_command() + " eval" + common + " --dump '" + (file / "dump").string() + "'");
+  EXPECT_EQ(drc, 1) << dtext;
+  EXPECT_NE(dtext.find((file / "dump").string()), std::string::npos) << dtext;
+  EXPECT_NE(dtext.find("cannot write"), std::string::npos) << dtext;
+  EXPECT_EQ(dtext.find("internal error"), std::string::npos) << dtext;
+
+  fs::create_directories(dir.path() / "my photos");
+  const fs::path image = dir.path() / "my photos" / "a b.png";
+  fs::copy_file(scene / "seq-02" / "frame-000000.color.png", image);
+  auto [lrc, ltext] =
+      capture(scr_command() + " localize --model '" + model.string() + "' '" + image.string() + "'", false);
+  EXPECT_EQ(lrc, 0) << ltext;
+  EXPECT_NE(ltext.find("\"" + image.string() + "\" "), std::string::npos) << ltext;
 }
 
 }  // namespace
