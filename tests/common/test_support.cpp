@@ -69,6 +69,19 @@ std::string error_of(const std::function<void()>& f) {
   return "";
 }
 
+fs::path copy_small_scene(const TempDir& dir) {
+  const fs::path src = small_synthetic_scene("room", 160, 120, 6, 3);
+  const fs::path dst = dir.path() / "scene";
+  fs::copy(src, dst, fs::copy_options::recursive);
+  return dst;
+}
+
+SceneOptions no_cache() {
+  SceneOptions o;
+  o.use_cache = false;
+  return o;
+}
+
 std::pair<int, std::string> run_capture(const std::string& cmd) {
   std::string out;
   FILE* pipe = ::popen(cmd.c_str(), "r");

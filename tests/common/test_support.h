@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/fs.h"
+#include "data/scene.h"
 
 namespace scr::test {
 
@@ -35,6 +36,12 @@ class TempDir {
 // `train_frames` / `test_frames` in one training and one test sequence. Lives in the process's temp folder.
 fs::path small_synthetic_scene(const std::string& preset = "room", int width = 160, int height = 120,
                                int train_frames = 12, int test_frames = 6, uint64_t seed = 7);
+
+// A writable copy (in `dir`/scene) of a small synthetic room: for tests that break a scene's files.
+fs::path copy_small_scene(const TempDir& dir);
+
+// Scene options that neither read nor write the scene-coordinate cache.
+SceneOptions no_cache();
 
 // Runs `f`; returns the message of the scr::Error it throws, or "" when it throws none.
 std::string error_of(const std::function<void()>& f);

@@ -17,19 +17,7 @@ namespace scr {
 namespace {
 
 using test::error_of;
-
-fs::path copy_scene(const test::TempDir& dir) {
-  fs::path src = test::small_synthetic_scene("room", 160, 120, 6, 3);
-  fs::path dst = dir.path() / "scene";
-  fs::copy(src, dst, fs::copy_options::recursive);
-  return dst;
-}
-
-SceneOptions no_cache() {
-  SceneOptions o;
-  o.use_cache = false;
-  return o;
-}
+using test::no_cache;
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
@@ -37,7 +25,7 @@ bool has(const std::string& s, const std::string& part) { return s.find(part) !=
 
 TEST(data, stray_frame_number_too_large_is_skipped_and_the_scene_opens) {
   test::TempDir tmp;
-  fs::path scene = copy_scene(tmp);
+  fs::path scene = test::copy_small_scene(tmp);
   const Scene before = Scene::open(scene, no_cache());
   fs::path seq = scene / before.frames(Split::kTrain).front().sequence;
   fs::copy_file(before.paths(before.frames(Split::kTrain).front()).color, seq / "frame-99999999999.color.png");
@@ -52,7 +40,7 @@ TEST(data, stray_frame_number_too_large_is_skipped_and_the_scene_opens) {
 
 TEST(data, self_linking_sequence_folder_is_a_named_error) {
   test::TempDir tmp;
-  fs::path scene = copy_scene(tmp);
+  fs::path scene = test::copy_small_scene(tmp);
   const Scene before = Scene::open(scene, no_cache());
   fs::path seq = scene / before.frames(Split::kTest).front().sequence;
   fs::remove_all(seq);
@@ -93,7 +81,7 @@ TEST(data, utf8_bom_is_accepted_in_split_and_pose_files) {
 TEST(data, absurd_per_frame_intrinsics_are_rejected_naming_the_file) {
   for (const char* bad : {"1e300 585 320 240", "585 585 1e300 240", "585 inf 320 240", "0.5 585 320 240"}) {
     test::TempDir tmp;
-    fs::path scene = copy_scene(tmp);
+    fs::path scene = test::copy_small_scene(tmp);
     const Scene s = Scene::open(scene, no_cache());
     const FrameId id = s.frames(Split::kTest).front();
     write(s.paths(id).intrinsics, bad);

@@ -15,20 +15,7 @@ namespace scr {
 namespace {
 
 using test::error_of;
-
-// A writable copy of a small synthetic scene.
-fs::path copy_scene(const test::TempDir& dir) {
-  fs::path src = test::small_synthetic_scene("room", 160, 120, 6, 3);
-  fs::path dst = dir.path() / "scene";
-  fs::copy(src, dst, fs::copy_options::recursive);
-  return dst;
-}
-
-SceneOptions no_cache() {
-  SceneOptions o;
-  o.use_cache = false;
-  return o;
-}
+using test::no_cache;
 
 // Max distance (px) between each valid coordinate's projection and its pixel centre.
 double max_reprojection_px(const Frame& f) {
@@ -146,7 +133,7 @@ TEST(data, downscaled_frame_has_scaled_intrinsics_and_consistent_coordinates) {
 
 TEST(data, cache_returns_the_same_coordinates_and_never_writes_into_the_scene) {
   test::TempDir tmp;
-  fs::path dir = copy_scene(tmp);
+  fs::path dir = test::copy_small_scene(tmp);
   SceneOptions o;
   o.cache_dir = tmp.path() / "cache";
   Scene scene = Scene::open(dir, o);
@@ -184,7 +171,7 @@ TEST(data, unwritable_cache_is_a_warning_not_an_error) {
 
 TEST(data, bad_frames_are_errors_naming_the_file_or_skipped) {
   test::TempDir tmp;
-  fs::path dir = copy_scene(tmp);
+  fs::path dir = test::copy_small_scene(tmp);
   Scene scene = Scene::open(dir, no_cache());
   const auto& frames = scene.frames(Split::kTrain);
   // Truncated depth.
@@ -218,7 +205,7 @@ TEST(data, bad_frames_are_errors_naming_the_file_or_skipped) {
 
 TEST(data, bad_splits_and_folders_are_errors) {
   test::TempDir tmp;
-  fs::path dir = copy_scene(tmp);
+  fs::path dir = test::copy_small_scene(tmp);
   EXPECT_NE(error_of([&] { Scene::open(tmp.path() / "nope"); }).find("nope"), std::string::npos);
   write_file_atomic(dir / "TestSplit.txt", std::string("# no sequences\r\n"));
   EXPECT_NE(error_of([&] { Scene::open(dir, no_cache()); }).find("empty split"), std::string::npos);
@@ -235,7 +222,7 @@ TEST(data, bad_splits_and_folders_are_errors) {
 
 TEST(data, frame_numbers_need_not_start_at_zero_and_per_frame_intrinsics_apply) {
   test::TempDir tmp;
-  fs::path dir = copy_scene(tmp);
+  fs::path dir = test::copy_small_scene(tmp);
   fs::path seq = dir / "seq-01";
   for (int i = 5; i >= 0; --i)
     for (const char* ext : {".color.png", ".depth.png", ".pose.txt"}) {

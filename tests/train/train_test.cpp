@@ -61,6 +61,28 @@ TrainOptions tiny_options() {
   return o;
 }
 
+// A run on a tiny room that would go on for 100000 steps, into `dir`/model (tests stop it).
+TrainRequest endless_request(const test::TempDir& dir) {
+  TrainRequest req;
+  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  req.options = tiny_options();
+  req.options.max_steps = 100000;
+  req.out_dir = dir.path() / "model";
+  return req;
+}
+
+// Polls `s` until it reports step `step`; a failure event is a fatal test failure.
+void run_until_step(TrainingSession& s, int64_t step) {
+  for (int64_t seen = 0; seen < step;) {
+    if (auto e = s.poll()) {
+      if (e->kind == TrainEvent::Kind::kStep) seen = e->step;
+      ASSERT_NE(e->kind, TrainEvent::Kind::kFailed) << e->message;
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+}
+
 // The tiny fitting run of the two tests below: 250 steps without augmentation, BatchNorm on. 250 steps: after
 // 150 the loss stood at 57-61 % of the first (fp32 or bf16, channels-last or not: rounding alone moved it
 // across the tests' 60 % bound); after 250 at 47-48 %.
@@ -450,22 +472,11 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
 
 TEST(train, stop_writes_a_checkpoint) {
   test::TempDir dir;
-  TrainRequest req;
-  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
-  req.options = tiny_options();
-  req.options.max_steps = 100000;
-  req.out_dir = dir.path() / "model";
+  TrainRequest req = endless_request(dir);
   TrainingSession s(req);
   s.start();
-  int64_t seen = 0;
-  while (seen < 10) {
-    if (auto e = s.poll()) {
-      if (e->kind == TrainEvent::Kind::kStep) seen = e->step;
-      ASSERT_NE(e->kind, TrainEvent::Kind::kFailed) << e->message;
-    } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  }
+  run_until_step(s, 10);
+  if (HasFatalFailure()) return;
   s.stop();
   s.wait();
   TrainEvent last;
@@ -693,21 +704,11 @@ TEST(train, an_optimiser_state_of_another_width_is_refused_before_training) {
 // the first runs on; a lock held by anyone else is refused the same way.
 TEST(train, a_second_run_into_a_folder_is_refused_naming_the_first) {
   test::TempDir dir;
-  TrainRequest req;
-  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
-  req.options = tiny_options();
-  req.options.max_steps = 100000;
-  req.out_dir = dir.path() / "model";
+  TrainRequest req = endless_request(dir);
   TrainingSession first(req);
   first.start();
-  for (int64_t seen = 0; seen < 5;) {
-    if (auto e = first.poll()) {
-      if (e->kind == TrainEvent::Kind::kStep) seen = e->step;
-      ASSERT_NE(e->kind, TrainEvent::Kind::kFailed) << e->message;
-    } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  }
+  run_until_step(first, 5);
+  if (HasFatalFailure()) return;
   TrainRequest second = req;
   second.resume = true;
   const std::string m = failure_of(second);
