@@ -8,10 +8,11 @@ target_include_directories(scr_imgui_backends SYSTEM PUBLIC ${IMGUI_INCLUDE_DIR}
 target_link_libraries(scr_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw OpenGL::GL ${CMAKE_DL_LIBS})
 
 # The Studio's pictures and plain data without OpenGL (coordinate / depth / error images, the scene's point
-# cloud, the orbit camera, line sets, recent scenes; the augmentation lab's preview, the RANSAC player's trace,
-# the failure inspector's table): the tests link this to compute what the window must show.
+# cloud, the orbit camera, line sets, recent scenes and models; the augmentation lab's preview, the RANSAC
+# player's trace, the failure inspector's table; the folder picker's listing and state, the plots' zoom and
+# CSV): the tests link this to compute what the window must show.
 add_library(scr_ui_vis STATIC image_vis.cpp scene_geometry.cpp orbit_camera.cpp line_set.cpp recent_scenes.cpp
-  augment_lab.cpp ransac_trace.cpp inspector_table.cpp)
+  augment_lab.cpp ransac_trace.cpp inspector_table.cpp folder_listing.cpp plot_view.cpp)
 add_library(scr::ui_vis ALIAS scr_ui_vis)
 target_include_directories(scr_ui_vis PUBLIC ${PROJECT_SOURCE_DIR}/ui ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(scr_ui_vis PUBLIC scr::data scr::augment scr::solver scr::eval PRIVATE scr_warnings)
@@ -29,7 +30,8 @@ target_include_directories(scr_ui_work PUBLIC ${PROJECT_SOURCE_DIR}/ui ${PROJECT
 target_link_libraries(scr_ui_work PUBLIC scr::ui_vis scr::reloc scr::data PRIVATE scr_warnings)
 
 add_library(scr_ui STATIC
-  app_shell.cpp browse_jobs.cpp gl_texture.cpp images_panel.cpp layout.cpp plot.cpp scene_browser.cpp screenshot.cpp
+  app_shell.cpp browse_jobs.cpp folder_picker.cpp gl_texture.cpp images_panel.cpp layout.cpp menu_bar.cpp plot.cpp
+  scene_browser.cpp screenshot.cpp
   status_bar.cpp training_panel.cpp view3d_panel.cpp view3d_renderer.cpp
   augment_panel.cpp ransac_panel.cpp inspector_panel.cpp live_panel.cpp)
 add_library(scr::ui ALIAS scr_ui)

@@ -1,9 +1,18 @@
 // The Studio's window: GLFW + OpenGL 3.3 core + Dear ImGui, a frame loop, and the screenshot mode that
 // tests use (`--screenshot F.png --frames N`). Panels are drawn by a callback; the shell owns no app state.
+// It also scales the UI to the monitor (content scale -> font size and ImGui's sizes), hands folders dropped
+// on the window to a handler, writes the window or a part of it as PNG after a frame (Ctrl+S, a plot's
+// "save PNG"), and has test hooks that post input through the very callbacks GLFW calls.
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "layout.h"
+
+struct GLFWwindow;
 
 namespace scr::ui {
 
@@ -21,6 +30,8 @@ struct ShellOptions {
   bool remember_layout = true;        // false: no ini file at all (screenshot and bench runs: same layout every time)
   bool ignore_mouse = false;          // screenshot and bench runs: wherever the X pointer is, nothing hovers
   double screenshot_timeout_s = 300;  // a screenshot whose `ready` never comes is taken anyway after this, exit 3
+  float ui_scale = 0;                 // 0: the window's content scale (the monitor's DPI / 96; Xft.dpi on X11,
+                                      // followed when the window moves to another monitor); else this, in [0.5, 4]
 };
 
 struct FrameTiming {
@@ -54,12 +65,47 @@ class AppShell {
   // The main window's framebuffer size in pixels.
   void framebuffer_size(int& width, int& height) const;
 
+  // The UI scale in force: ImGui's default font at 13 px x scale, its style's sizes x scale.
+  float ui_scale() const { return scale_; }
+  // Paths dropped on the window (GLFW's drop callback; during event polling, on the GUI thread) go to `handler`.
+  void set_drop_handler(std::function<void(const std::vector<std::string>&)> handler) { on_drop_ = std::move(handler); }
+  // After the current frame is rendered (before the swap), writes the window, or `rect` of it (ImGui
+  // coordinates, clipped to the window), as PNG to `path`, then calls `done` with "" or the error.
+  void capture(const std::string& path, std::optional<ScreenRect> rect, std::function<void(const std::string&)> done);
+
+  // Test hooks (the Studio's --input): input posted through the callbacks GLFW calls for the real events
+  // (the drop callback, and the key / scroll / mouse-button callbacks ImGui's GLFW backend installed), and
+  // the pointer moved with glfwSetCursorPos (on X11 a pointer warp, which ImGui reads as it reads the mouse).
+  // They are delivered where GLFW delivers real events: right after the next frame's event polling.
+  void post_drop(const std::vector<std::string>& paths);
+  void post_key(int glfw_key, bool press);
+  void post_scroll(double dy);
+  void post_mouse_button(int glfw_button, bool press);
+  void move_cursor(double x, double y);
+  // Lets the mouse through in a screenshot run (scripted mouse input).
+  void allow_mouse();
+
  private:
+  static void drop_callback(GLFWwindow* window, int count, const char** paths);
+  static void scale_callback(GLFWwindow* window, float x, float y);
+  void apply_scale(float scale);
+  void take_captures(int fb_w, int fb_h);
+
   ShellOptions options_;
   void* window_ = nullptr;  // GLFWwindow*
   std::string ini_;
   bool exit_requested_ = false;
   int exit_code_ = 0;
+  float scale_ = 1;
+  float pending_scale_ = 0;  // a content-scale change, applied before the next frame
+  std::function<void(const std::vector<std::string>&)> on_drop_;
+  struct Capture {
+    std::string path;
+    std::optional<ScreenRect> rect;
+    std::function<void(const std::string&)> done;
+  };
+  std::vector<Capture> captures_;
+  std::vector<std::function<void()>> posted_;  // the test hooks' events, for the next frame
 };
 
 }  // namespace scr::ui

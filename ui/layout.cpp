@@ -1,10 +1,16 @@
 #include "layout.h"
 
 #include <imgui.h>
+#include <imgui_internal.h>  // ImGuiViewportP::GetBuildWorkRect
 
 #include <algorithm>
 
 namespace scr::ui {
+
+PanelRect work_area() {
+  const ImRect r = static_cast<ImGuiViewportP*>(ImGui::GetMainViewport())->GetBuildWorkRect();
+  return {r.Min.x, r.Min.y, r.GetWidth(), r.GetHeight()};
+}
 
 StudioLayout default_layout(float x, float y, float w, float h) {
   StudioLayout l;

@@ -59,6 +59,10 @@ struct ScreenRect {
   float x = 0, y = 0, w = 0, h = 0;
 };
 
+// The main viewport's work area as built so far this frame: without the main menu bar once it is drawn (the
+// viewport's WorkPos catches up only in the next frame).
+PanelRect work_area();
+
 // Places the next ImGui window at `r` (`always`: every frame, else only when the ini has no entry).
 void place_next_window(const PanelRect& r, bool always);
 

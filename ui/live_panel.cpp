@@ -117,6 +117,7 @@ LiveAction draw_live_panel(const LiveView& view, LivePanelState& st, CoordinateS
   po.y_from_zero = true;
   po.y_format = "%.3g cm";
   po.y_scale = 100;
+  po.x_label = "frame";
   draw_plot("translation error along the sequence", {{"translation", x, trans, IM_COL32(255, 220, 0, 255)}}, po);
   po.y_format = "%.3g deg";
   po.y_scale = 1;

@@ -14,30 +14,31 @@ fs::path default_recent_file() {
   return fs::temp_directory_path() / "scr-recent.json";
 }
 
-std::vector<std::string> load_recent_scenes(const fs::path& file) {
-  std::vector<std::string> out;
+RecentItems load_recent_items(const fs::path& file) {
+  RecentItems out;
   std::error_code ec;
   if (!fs::exists(file, ec)) return out;
   try {
     Json j = load_json_file(file);
-    for (const Json& e : j.value("scenes", Json::array()))
-      if (e.is_string() && out.size() < kMaxRecent) out.push_back(e.get<std::string>());
+    for (auto [key, list] : {std::make_pair("scenes", &out.scenes), std::make_pair("models", &out.models)})
+      for (const Json& e : j.value(key, Json::array()))
+        if (e.is_string() && list->size() < kMaxRecent) list->push_back(e.get<std::string>());
   } catch (const std::exception& e) {
-    log_warn("recent scenes: ", e.what());
+    log_warn("recent scenes and models: ", e.what());
   }
   return out;
 }
 
-std::vector<std::string> remember_scene(const fs::path& file, std::vector<std::string> recent, const std::string& dir) {
+void remember_recent(const fs::path& file, RecentItems& items, RecentKind kind, const std::string& dir) {
+  std::vector<std::string>& recent = kind == RecentKind::kScene ? items.scenes : items.models;
   recent.erase(std::remove(recent.begin(), recent.end(), dir), recent.end());
   recent.insert(recent.begin(), dir);
   if (recent.size() > kMaxRecent) recent.resize(kMaxRecent);
   try {
-    save_json_file(file, Json{{"scenes", recent}});
+    save_json_file(file, Json{{"scenes", items.scenes}, {"models", items.models}});
   } catch (const std::exception& e) {
-    log_warn("recent scenes: ", e.what());
+    log_warn("recent scenes and models: ", e.what());
   }
-  return recent;
 }
 
 }  // namespace scr::ui

@@ -1,5 +1,6 @@
-// The list of recently opened scenes, persisted as JSON in $XDG_CONFIG_HOME/scr/recent.json (else
-// ~/.config/scr/recent.json): newest first, at most kMaxRecent, no duplicates.
+// The recently opened scenes and models, persisted as JSON ({"scenes": [...], "models": [...]}) in
+// $XDG_CONFIG_HOME/scr/recent.json (else ~/.config/scr/recent.json): newest first, at most kMaxRecent of each,
+// no duplicates.
 #pragma once
 
 #include <string>
@@ -11,10 +12,16 @@ namespace scr::ui {
 
 constexpr size_t kMaxRecent = 12;
 
+struct RecentItems {
+  std::vector<std::string> scenes, models;
+};
+enum class RecentKind { kScene, kModel };
+
 fs::path default_recent_file();
 // A missing or unreadable file is an empty list (a corrupt one is logged as a warning).
-std::vector<std::string> load_recent_scenes(const fs::path& file);
-// Moves `dir` to the front and writes the file (failures are logged, never thrown).
-std::vector<std::string> remember_scene(const fs::path& file, std::vector<std::string> recent, const std::string& dir);
+RecentItems load_recent_items(const fs::path& file);
+inline std::vector<std::string> load_recent_scenes(const fs::path& file) { return load_recent_items(file).scenes; }
+// Moves `dir` to the front of its list in `items` and writes the file (failures are logged, never thrown).
+void remember_recent(const fs::path& file, RecentItems& items, RecentKind kind, const std::string& dir);
 
 }  // namespace scr::ui

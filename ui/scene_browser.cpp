@@ -50,11 +50,15 @@ SceneBrowserAction draw_scene_browser(const SceneBrowserView& view, SceneBrowser
   const SceneSummary& s = *view.summary;
 
   ImGui::TextUnformatted("Scene folder");
-  ImGui::SetNextItemWidth(-70);
+  const ImGuiStyle& style = ImGui::GetStyle();
+  ImGui::SetNextItemWidth(-(ImGui::CalcTextSize("Open...").x + 4 * style.FramePadding.x + 2 * style.ItemSpacing.x));
   bool enter = ImGui::InputTextWithHint("##path", "/path/to/scene (7-Scenes layout)", st.path, sizeof st.path,
                                         ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
   if (ImGui::Button("Open") || enter) action.open = std::string(st.path);
+  ImGui::SameLine();
+  if (ImGui::Button("...")) action.browse = true;
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("choose a folder (Ctrl+O)");
   if (view.recent && !view.recent->empty()) {
     ImGui::SetNextItemWidth(-1);
     if (ImGui::BeginCombo("##recent", "recent scenes...")) {

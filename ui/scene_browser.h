@@ -1,4 +1,4 @@
-// The scene browser: a path field with the recent scenes, what the open scene is (splits, sequences,
+// The scene browser: a path field with a button for the folder picker and the recent scenes, what the open scene is (splits, sequences,
 // camera), the split and sequence lists, a frame slider with step buttons and a filmstrip of neighbouring
 // frames. It draws from the plain data it is handed and returns what the user asked for; the app acts on it.
 #pragma once
@@ -52,6 +52,7 @@ struct SceneBrowserState {
 
 struct SceneBrowserAction {
   std::optional<std::string> open;  // open this scene folder
+  bool browse = false;              // open the folder picker ("...")
   bool frame_changed = false;       // the selection (split / sequence / frame) changed
 };
 

@@ -8,11 +8,12 @@
 
 namespace scr::ui {
 
-void save_framebuffer_png(const std::string& path, int width, int height) {
-  cv::Mat rgb(height, width, CV_8UC3);
+void save_framebuffer_png(const std::string& path, int framebuffer_height, const FramebufferRegion& r) {
+  cv::Mat rgb(r.height, r.width, CV_8UC3);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadBuffer(GL_BACK);
-  glReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, rgb.data);
+  // OpenGL's rows count from the bottom.
+  glReadPixels(r.x, framebuffer_height - r.y - r.height, r.width, r.height, GL_RGB, GL_UNSIGNED_BYTE, rgb.data);
   cv::Mat flipped;
   cv::flip(rgb, flipped, 0);    // OpenGL's origin is bottom-left
   write_png(path, flipped, 9);  // screenshots go into docs/: small files are worth the time

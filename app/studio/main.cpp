@@ -1,6 +1,6 @@
 // scr-studio: the desktop app over the engine (scene browser, coordinate images, 3D view, live training; the
 // augmentation lab, RANSAC player, failure inspector and live localisation). Also the modes the tests and
-// benchmarks use: --screenshot F.png (render, save the window, exit), --state-json F and --bench.
+// benchmarks use: --screenshot F.png (render, save the window, exit), --state-json F, --input STEP and --bench.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -9,6 +9,7 @@
 #include "app_shell.h"
 #include "bench.h"
 #include "core/json_io.h"
+#include "input_script.h"
 #include "recent_scenes.h"
 #include "studio_app.h"
 #include "studio_flags.h"
@@ -40,16 +41,27 @@ int main(int argc, char** argv) {
   try {
     scr::ui::AppShell window(shell);
     scr::studio::StudioApp studio(app);
+    studio.attach(window);
     std::unique_ptr<scr::studio::BenchDriver> driver;
     if (settings.bench)
       driver = std::make_unique<scr::studio::BenchDriver>(studio, window, settings.bench_frames, process_start,
                                                           settings.bench_json);
+    std::unique_ptr<scr::studio::InputScript> script;
+    if (!settings.input.empty()) {
+      std::vector<scr::studio::InputStep> steps;
+      for (const std::string& s : settings.input) steps.push_back(scr::studio::parse_input_step(s));
+      script = std::make_unique<scr::studio::InputScript>(std::move(steps));
+      if (script->uses_mouse()) window.allow_mouse();
+    }
     int rc = window.run(
         [&](const scr::ui::FrameTiming& t) {
           if (driver) driver->before_frame(t);
+          if (script) script->before_frame(window, studio);
           studio.frame(t);
+          if (studio.quit_requested()) window.request_exit(0);
         },
-        [&] { return studio.ready(); }, [&] { return studio.animating(); });
+        [&] { return studio.ready() && (!script || script->done()); }, [&] { return studio.animating(); });
+    if (script && !script->errors().empty() && rc == 0) rc = 4;
     if (rc == 3) std::fprintf(stderr, "scr-studio: still waiting for:%s\n", studio.waiting_for().c_str());
     std::printf("%s", studio.exit_report().c_str());
     std::fflush(stdout);

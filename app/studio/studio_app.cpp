@@ -91,7 +91,7 @@ StudioApp::StudioApp(StudioOptions options)
   ctx_.host = this;
   StudioOptions& o = ctx_.options;
   if (o.recent_file.empty()) o.recent_file = ui::default_recent_file();
-  recent_ = ui::load_recent_scenes(o.recent_file);
+  recent_ = ui::load_recent_items(o.recent_file);
   ctx_.active_tool = o.panel.kind == ui::PanelChoice::Kind::kTool ? o.panel.tool : o.tool;
   ctx_.source = o.source;
   ctx_.solver = o.solver;
@@ -175,7 +175,7 @@ void StudioApp::open_scene(const std::string& dir_text) {
   std::snprintf(ctx_.browser.path, sizeof ctx_.browser.path, "%s", summary.path.c_str());
   ctx_.browser.split = summary.train.empty() ? 1 : 0;
   ctx_.browser.sequence = ctx_.browser.frame = 0;
-  recent_ = ui::remember_scene(ctx_.options.recent_file, recent_, summary.path);
+  ui::remember_recent(ctx_.options.recent_file, recent_, ui::RecentKind::kScene, summary.path);
 
   for (auto& t : tools_) t->on_scene_opened();
   geometry_.reset();
@@ -361,6 +361,8 @@ void StudioApp::take_model() {
   ctx_.model = m->model;
   ctx_.model_dir = m->dir;
   ctx_.model_error.clear();
+  ui::remember_recent(ctx_.options.recent_file, recent_, ui::RecentKind::kModel,
+                      ui::normal_folder_path(m->dir).string());
   for (auto& t : tools_) t->on_model_loaded();
   prediction_.requested.reset();
   if (!use_snapshot_prediction()) predict_browsed_frame();
@@ -428,6 +430,7 @@ bool StudioApp::compute_ready() const {
     if (view3d_shown() && (view3d_.dirty || !renderer_.complete())) return false;
   }
   const ShownPrediction& p = prediction_;
+  if (ctx_.model_loading) return false;  // --model, a dropped or picked model folder
   if (!o.model_dir.empty()) {
     if (!ctx_.model && ctx_.model_error.empty()) return false;
     if (ctx_.model && !use_snapshot_prediction() && p.requested &&
@@ -458,6 +461,7 @@ void StudioApp::frame(const ui::FrameTiming& timing) {
   if (timing.frame_ms > 0) frame_ms_avg_ = frames_ < 3 ? timing.frame_ms : 0.9 * frame_ms_avg_ + 0.1 * timing.frame_ms;
   ctx_.dt_s = std::min(0.25, timing.interval_ms / 1000.0);
   const bool was_snapshot = use_snapshot_prediction();
+  take_drops();
   take_worker_results();
   for (auto& t : tools_) t->update();
   ready_ = compute_ready();  // before drawing: what is ready now is what this frame shows
@@ -483,6 +487,7 @@ Json StudioApp::state_json() const {
   j["tool"] = ui::tool_info(ctx_.active_tool).name;
   j["frame"] = ctx_.requested_frame ? ctx_.requested_frame->name() : "";
   j["source"] = ctx_.source.label();
+  write_desktop_state(j);
   for (const auto& t : tools_) t->write_state(j);
   return j;
 }

@@ -14,8 +14,11 @@
 
 #include "app_shell.h"
 #include "browse_jobs.h"
+#include "folder_listing.h"
 #include "images_panel.h"
 #include "latest_worker.h"
+#include "plot.h"
+#include "recent_scenes.h"
 #include "scene_geometry.h"
 #include "studio_context.h"
 #include "tools/studio_tool.h"
@@ -55,6 +58,22 @@ class StudioApp final : private StudioHost {
   size_t cloud_points() const { return renderer_.point_count(ui::PointSlot::kCloud); }
   bool cloud_image_complete() const { return renderer_.complete(); }
 
+  // The window it draws in: folders dropped on it open (handle_drop), Ctrl+S and the plots' "save PNG" write
+  // its pixels. Without a window (none attached) those captures are refused with a notice.
+  void attach(ui::AppShell& shell);
+  // Dropped paths: a scene folder opens, a model folder loads (a file stands for its folder); another folder
+  // opens the folder picker there. Taken at the start of the next frame.
+  void handle_drop(const std::vector<std::string>& paths);
+  // Opens the folder picker for a scene or a model (kScene / kModel) at `start` (File > Open ..., Ctrl+O).
+  void open_picker(ui::FolderKind purpose, const fs::path& start);
+  // An action for the picker, applied as its widgets' are in the next frame it is drawn (the input script).
+  void post_picker_action(const ui::PickerAction& action) { scripted_picker_.push_back(action); }
+  bool picker_open() const { return picker_.open; }
+  // Where screenshots and saved plots go (--output-dir, default <cache>/studio/output).
+  fs::path output_dir() const;
+  // The window closes after this frame (File > Quit).
+  bool quit_requested() const { return quit_; }
+
   // What the panels show (frame, each tool's state, where the overlays were drawn), for --state-json.
   Json state_json() const;
   // Lines for stdout at exit (the live localisation's frame rate after --live).
@@ -87,12 +106,33 @@ class StudioApp final : private StudioHost {
   void draw_view3d(const ui::PanelRect& rect, bool fixed, int flags);
   void draw_tools(const ui::PanelRect& rect, bool fixed, int flags);
   void draw_status();
+  void draw_menu_and_picker();
+  void handle_shortcuts();
+  void take_drops();
+  void take_plot_saves();
+  void save_screenshot();
+  void step_frame(int delta);
+  fs::path picker_start(ui::FolderKind purpose) const;
+  fs::path free_output_path(const std::string& stem, const std::string& ext) const;
+  void write_desktop_state(Json& j) const;
 
   StudioContext ctx_;
   std::vector<std::unique_ptr<StudioTool>> tools_;  // one per ui::tool_list() entry, in its order
   TrainingTool* training_ = nullptr;                // tools_'s training unit (the snapshots, the bench)
-  std::vector<std::string> recent_;
+  ui::RecentItems recent_;  // scenes and models, newest first
   std::string open_error_;
+
+  // The desktop: the window, the folder picker, dropped paths waiting, what was saved.
+  ui::AppShell* shell_ = nullptr;
+  ui::FolderPickerState picker_;
+  std::vector<ui::PickerAction> scripted_picker_;
+  std::vector<std::string> dropped_;
+  std::vector<std::string> saved_;  // files written by Ctrl+S and the plots' menus, in order
+  bool quit_ = false;
+  struct UiMeasure {  // as drawn in the last frame (--state-json)
+    float font_px = 0, frame_height = 0, menu_bar_height = 0;
+  } ui_measure_;
+  std::vector<ui::PlotRecord> plots_;  // the plots drawn in the last frame
 
   // Workers; each reads the scene through its own Scene object.
   ui::SnapshotSlot<ui::SceneGeometry> geometry_partial_;

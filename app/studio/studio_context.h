@@ -31,6 +31,8 @@ struct StudioOptions {
   int64_t point_budget = 300000;            // --points N
   std::string device = "auto";              // --device for models
   fs::path recent_file;                     // default: $XDG_CONFIG_HOME/scr/recent.json
+  fs::path output_dir;                      // --output-dir: Ctrl+S screenshots, saved plots (default
+                                            // <cache>/studio/output)
   // Start-up state of the tools (the screenshot tests set it; the user sets it in the panels).
   ui::Tool tool = ui::Tool::kTraining;  // --tool: the Tools window's tab in the full layout (--panel TOOL implies it)
   std::string frame;                    // --frame ID: browse this frame first

@@ -5,6 +5,7 @@
 
 #include "augment_lab.h"
 #include "core/error.h"
+#include "input_script.h"
 
 namespace scr::studio {
 namespace {
@@ -182,6 +183,20 @@ std::vector<StudioFlag> make_flags() {
   v.push_back(text_flag(
       "frame", "ID", kGeneral, "browse this frame first (e.g. seq-02/frame-000003)",
       +[](S& s) -> std::string& { return s.app.frame; }));
+  v.push_back(path_flag(
+      "output-dir", "DIR", kGeneral,
+      "where Ctrl+S screenshots and the plots' saved PNG / CSV files go (default <cache>/studio/output)",
+      +[](S& s) -> fs::path& { return s.app.output_dir; }));
+  {
+    StudioFlag f{"ui-scale", "auto|S", kGeneral,
+                 "UI scale: font size 13 px x S and ImGui's sizes x S; auto = the monitor's content scale (its "
+                 "DPI / 96, Xft.dpi on X11) [a number in [0.5, 4]]"};
+    f.set = [](S& s, const std::string& x) {
+      s.shell.ui_scale = x == "auto" ? 0.0f : static_cast<float>(parse_number("ui-scale", x, 0.5, 4));
+    };
+    f.get = [](const S& s) -> Json { return s.shell.ui_scale > 0 ? Json(s.shell.ui_scale) : Json("auto"); };
+    v.push_back(f);
+  }
 
   // Augmentation lab.
   {
@@ -321,6 +336,23 @@ std::vector<StudioFlag> make_flags() {
     StudioFlag f{"timeout", "S", kRun, "screenshot: give up waiting after S seconds [an integer in [1, 86400]]"};
     f.set = [](S& s, const std::string& x) { s.shell.screenshot_timeout_s = parse_long("timeout", x, 1, 86400); };
     f.get = [](const S& s) -> Json { return static_cast<long>(s.shell.screenshot_timeout_s); };
+    v.push_back(f);
+  }
+  {
+    StudioFlag f{"input", "STEP", kRun,
+                 std::string("test hook: scripted input, one step once the Studio has settled (through the "
+                             "callbacks GLFW calls, or the widgets' own actions): ") +
+                     input_step_help() + "; a step that cannot run is reported and the exit status is 4",
+                 true};
+    f.set = [](S& s, const std::string& x) {
+      try {
+        parse_input_step(x);
+      } catch (const Error& e) {
+        throw UsageError(std::string("option ") + e.what());
+      }
+      s.input.push_back(x);
+    };
+    f.get = [](const S& s) -> Json { return s.input; };
     v.push_back(f);
   }
   v.push_back(bool_flag(

@@ -2,20 +2,21 @@
 // handed from the context and the app's shown state, and what its actions do. The panels themselves are in ui/.
 #include <imgui.h>
 
+#include "folder_picker.h"
 #include "status_bar.h"
 #include "studio_app.h"
 
 namespace scr::studio {
 
 void StudioApp::draw_panels() {
-  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  draw_menu_and_picker();  // first: the menu bar takes its height off the work area
+  const ui::PanelRect work = ui::work_area();
   const float status_h = ImGui::GetFrameHeight() + 4;
-  const ui::StudioLayout layout =
-      ui::default_layout(vp->WorkPos.x, vp->WorkPos.y, vp->WorkSize.x, vp->WorkSize.y - status_h - 2);
+  const ui::StudioLayout layout = ui::default_layout(work.x, work.y, work.w, work.h - status_h - 2);
   using Kind = ui::PanelChoice::Kind;
   const ui::PanelChoice& panel = ctx_.options.panel;
   const bool single = panel.kind != Kind::kAll;
-  const ui::PanelRect full{vp->WorkPos.x, vp->WorkPos.y, vp->WorkSize.x, vp->WorkSize.y - status_h - 2};
+  const ui::PanelRect full{work.x, work.y, work.w, work.h - status_h - 2};
   const bool fixed = ctx_.options.screenshot || single;
   const ImGuiWindowFlags flags =
       fixed ? ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse : 0;
@@ -31,6 +32,19 @@ void StudioApp::draw_panels() {
   if (!single || panel.kind == Kind::kTool)
     draw_tools(!single ? layout.training : tool_view ? tools.tool : full, fixed, flags);
   draw_status();
+  // The picker (a modal over everything), the keys, the plots' saves (every plot has drawn).
+  std::vector<ui::PickerAction> scripted;
+  scripted.swap(scripted_picker_);
+  if (auto chosen = ui::draw_folder_picker(
+          picker_, picker_.purpose == ui::FolderKind::kScene ? recent_.scenes : recent_.models, scripted)) {
+    if (picker_.purpose == ui::FolderKind::kScene)
+      open_scene(chosen->string());
+    else
+      load_model(*chosen);
+  }
+  handle_shortcuts();
+  take_plot_saves();
+  plots_ = ui::plot_records();
 }
 
 void StudioApp::draw_scene_panel(const ui::PanelRect& rect, bool fixed, int flags) {
@@ -38,7 +52,7 @@ void StudioApp::draw_scene_panel(const ui::PanelRect& rect, bool fixed, int flag
   if (ImGui::Begin("Scene", nullptr, flags)) {
     ui::SceneBrowserView view;
     view.summary = &ctx_.summary;
-    view.recent = &recent_;
+    view.recent = &recent_.scenes;
     view.open_error = open_error_;
     const auto& frame = ctx_.frame;
     if (ctx_.requested_frame && (!frame || !(frame->id == *ctx_.requested_frame)))
@@ -60,6 +74,7 @@ void StudioApp::draw_scene_panel(const ui::PanelRect& rect, bool fixed, int flag
     }
     ui::SceneBrowserAction a = ui::draw_scene_browser(view, ctx_.browser);
     if (a.open) open_scene(*a.open);
+    if (a.browse) open_picker(ui::FolderKind::kScene, picker_start(ui::FolderKind::kScene));
     if (a.frame_changed) {
       ctx_.browsed_since_training = true;
       on_frame_selected();
