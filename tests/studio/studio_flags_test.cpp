@@ -78,7 +78,9 @@ TEST(studio, every_flag_reads_back_into_its_options) {
                                                       {"device", "cpu"},
                                                       {"aug-mode", "3d"},
                                                       {"live", "realtime"},
-                                                      {"frame", "seq-02/frame-000003"}};
+                                                      {"frame", "seq-02/frame-000003"},
+                                                      {"ui-scale", "1.5"},
+                                                      {"input", "key=space"}};
   const std::map<std::string, std::string> extra = {
       {"inspect-row", "--evaluate"}, {"export-figures", "--evaluate"}, {"bench", "--scene /x"}};
   int checked = 0;

@@ -348,17 +348,21 @@ TEST(studio, latest_worker_runs_the_newest_request) {
   EXPECT_LT(started.load(), 20);  // the stale requests in between were dropped
 }
 
-TEST(studio, recent_scenes_are_newest_first_without_duplicates) {
+TEST(studio, recent_scenes_and_models_are_newest_first_without_duplicates) {
   test::TempDir tmp;
   fs::path file = tmp.path() / "scr" / "recent.json";
-  std::vector<std::string> r = ui::load_recent_scenes(file);
-  EXPECT_TRUE(r.empty());
-  r = ui::remember_scene(file, r, "/a");
-  r = ui::remember_scene(file, r, "/b");
-  r = ui::remember_scene(file, r, "/a");
+  ui::RecentItems r = ui::load_recent_items(file);
+  EXPECT_TRUE(r.scenes.empty());
+  EXPECT_TRUE(r.models.empty());
+  ui::remember_recent(file, r, ui::RecentKind::kScene, "/a");
+  ui::remember_recent(file, r, ui::RecentKind::kScene, "/b");
+  ui::remember_recent(file, r, ui::RecentKind::kModel, "/m");
+  ui::remember_recent(file, r, ui::RecentKind::kScene, "/a");
   EXPECT_EQ(ui::load_recent_scenes(file), (std::vector<std::string>{"/a", "/b"}));
-  for (int i = 0; i < 30; ++i) r = ui::remember_scene(file, r, "/s" + std::to_string(i));
+  EXPECT_EQ(ui::load_recent_items(file).models, (std::vector<std::string>{"/m"}));  // kept beside the scenes
+  for (int i = 0; i < 30; ++i) ui::remember_recent(file, r, ui::RecentKind::kScene, "/s" + std::to_string(i));
   EXPECT_EQ(ui::load_recent_scenes(file).size(), ui::kMaxRecent);
+  EXPECT_EQ(ui::load_recent_items(file).models.size(), 1u);
 }
 
 }  // namespace scr
