@@ -19,7 +19,8 @@ pkgs=(build-essential cmake pkg-config ccache git clang-format
 # libopenblas0-openmp: LibTorch's CPU convolutions (backward) call BLAS; without it Debian falls back to the
 # reference libblas and training is ~10x slower (docs/training.md).
 if [ "$gui" = 1 ]; then
-  pkgs+=(libglfw3-dev libimgui-dev libgl-dev libgl1-mesa-dri xvfb xauth)
+  # x11-xserver-utils: xrdb, with which a GUI test sets Xft.dpi (the monitor's scale) on its Xvfb server.
+  pkgs+=(libglfw3-dev libimgui-dev libgl-dev libgl1-mesa-dri xvfb xauth x11-xserver-utils)
 fi
 
 missing=()

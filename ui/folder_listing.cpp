@@ -128,11 +128,10 @@ int find_entry(const FolderPickerState& st, const std::string& name) {
 std::optional<fs::path> take(FolderPickerState& st, const fs::path& dir) {
   const FolderKind kind = classify_folder(dir);
   if (kind != st.purpose) {
-    st.error = dir.string() + " is not a " + folder_kind_name(st.purpose) + " folder (" +
-               (st.purpose == FolderKind::kScene ? "no TrainSplit.txt, TestSplit.txt or scr_scene.json"
-                                                 : "no model.json") +
-               (kind == FolderKind::kPlain ? "" : std::string("; it is a ") + folder_kind_name(kind) + " folder") +
-               ")";
+    st.error =
+        dir.string() + " is not a " + folder_kind_name(st.purpose) + " folder (" +
+        (st.purpose == FolderKind::kScene ? "no TrainSplit.txt, TestSplit.txt or scr_scene.json" : "no model.json") +
+        (kind == FolderKind::kPlain ? "" : std::string("; it is a ") + folder_kind_name(kind) + " folder") + ")";
     return std::nullopt;
   }
   st.error.clear();

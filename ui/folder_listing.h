@@ -50,22 +50,22 @@ DroppedPath resolve_dropped_path(const fs::path& path);
 // The picker: which kind of folder it is for, where it is, what is selected.
 struct FolderPickerState {
   bool open = false;
-  bool popup_pending = false;              // opened since the last draw (the widget opens its popup)
+  bool popup_pending = false;               // opened since the last draw (the widget opens its popup)
   FolderKind purpose = FolderKind::kScene;  // kScene or kModel: what Open accepts
   FolderListing listing;
-  int selected = -1;        // index into listing.folders, -1: none (Open takes the current folder)
-  char path[1024] = {};     // the path field (typed; follows navigation)
+  int selected = -1;     // index into listing.folders, -1: none (Open takes the current folder)
+  char path[1024] = {};  // the path field (typed; follows navigation)
   bool show_hidden = false;
-  std::string error;        // the last action's problem ("... is not a scene folder"), shown in red
+  std::string error;  // the last action's problem ("... is not a scene folder"), shown in red
 };
 
 struct PickerAction {
   enum class Kind {
-    kGo,      // to the folder `arg` (the path field's Enter / Go)
-    kEnter,   // into the subfolder named `arg`
-    kUp,      // to the folder above
-    kSelect,  // select the subfolder named `arg`
-    kChoose,  // Open: the selected subfolder (a plain one is entered instead), else the current folder
+    kGo,            // to the folder `arg` (the path field's Enter / Go)
+    kEnter,         // into the subfolder named `arg`
+    kUp,            // to the folder above
+    kSelect,        // select the subfolder named `arg`
+    kChoose,        // Open: the selected subfolder (a plain one is entered instead), else the current folder
     kChooseRecent,  // Open the recent item `arg`
     kCancel,
   } kind = Kind::kCancel;

@@ -48,8 +48,8 @@ std::optional<fs::path> draw_folder_picker(FolderPickerState& st, const std::vec
   if (ImGui::Button("Go")) actions.push_back({K::kGo, st.path});
 
   // The subfolders; marks on the right.
-  const float footer = ImGui::GetFrameHeightWithSpacing() * 2 + ImGui::GetTextLineHeightWithSpacing() *
-                                                                    (2 + std::min<size_t>(recent.size(), 5));
+  const float footer = ImGui::GetFrameHeightWithSpacing() * 2 +
+                       ImGui::GetTextLineHeightWithSpacing() * (2 + std::min<size_t>(recent.size(), 5));
   ImGui::BeginChild("##picker_list", ImVec2(0, -footer), true);
   const float right = ImGui::GetContentRegionAvail().x;
   for (size_t i = 0; i < st.listing.folders.size(); ++i) {
@@ -58,7 +58,8 @@ std::optional<fs::path> draw_folder_picker(FolderPickerState& st, const std::vec
     if (ImGui::Selectable(e.name.c_str(), st.selected == static_cast<int>(i), ImGuiSelectableFlags_AllowDoubleClick)) {
       actions.push_back({K::kSelect, e.name});
       if (ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left))
-        actions.push_back(e.kind == FolderKind::kPlain ? PickerAction{K::kEnter, e.name} : PickerAction{K::kChoose, ""});
+        actions.push_back(e.kind == FolderKind::kPlain ? PickerAction{K::kEnter, e.name}
+                                                       : PickerAction{K::kChoose, ""});
     }
     if (e.kind != FolderKind::kPlain) {
       const char* mark = folder_kind_name(e.kind);
@@ -86,7 +87,8 @@ std::optional<fs::path> draw_folder_picker(FolderPickerState& st, const std::vec
   const std::string target = has_selection ? st.listing.folders[st.selected].name : st.listing.dir.filename().string();
   if (ImGui::Button(("Open " + target).c_str())) actions.push_back({K::kChoose, ""});
   ImGui::SameLine();
-  if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) actions.push_back({K::kCancel, ""});
+  if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)))
+    actions.push_back({K::kCancel, ""});
 
   actions.insert(actions.end(), scripted.begin(), scripted.end());
   std::optional<fs::path> chosen;

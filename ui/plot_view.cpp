@@ -45,9 +45,9 @@ XRange pan_x_range(const XRange& shown, const XRange& full, double dx) {
   return clamp_into({shown.lo + dx, shown.hi + dx}, full);
 }
 
-std::optional<NearestSample> nearest_sample(
-    const std::vector<PlotSeries>& series, const XRange& shown, double mx, double my,
-    const std::function<std::pair<double, double>(double, double)>& to_screen) {
+std::optional<NearestSample> nearest_sample(const std::vector<PlotSeries>& series, const XRange& shown, double mx,
+                                            double my,
+                                            const std::function<std::pair<double, double>(double, double)>& to_screen) {
   std::optional<NearestSample> best;
   for (size_t s = 0; s < series.size(); ++s) {
     const PlotSeries& ps = series[s];

@@ -1,6 +1,7 @@
-// The scene browser: a path field with a button for the folder picker and the recent scenes, what the open scene is (splits, sequences,
-// camera), the split and sequence lists, a frame slider with step buttons and a filmstrip of neighbouring
-// frames. It draws from the plain data it is handed and returns what the user asked for; the app acts on it.
+// The scene browser: a path field with a button for the folder picker and the recent scenes, what the open scene is
+// (splits, sequences, camera), the split and sequence lists, a frame slider with step buttons and a filmstrip of
+// neighbouring frames. It draws from the plain data it is handed and returns what the user asked for; the app acts on
+// it.
 #pragma once
 
 #include <optional>

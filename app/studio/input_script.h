@@ -50,7 +50,7 @@ class InputScript {
   void run(const InputStep& step, ui::AppShell& shell, StudioApp& app);
   std::vector<InputStep> steps_;
   size_t next_ = 0;
-  int since_ = 3;  // frames since the last step
+  int since_ = 3;                               // frames since the last step
   std::vector<std::pair<int, bool>> releases_;  // (GLFW code, is a key): keys to release, a second click
   std::vector<std::string> errors_;
 };

@@ -119,7 +119,7 @@ class StudioApp final : private StudioHost {
   StudioContext ctx_;
   std::vector<std::unique_ptr<StudioTool>> tools_;  // one per ui::tool_list() entry, in its order
   TrainingTool* training_ = nullptr;                // tools_'s training unit (the snapshots, the bench)
-  ui::RecentItems recent_;  // scenes and models, newest first
+  ui::RecentItems recent_;                          // scenes and models, newest first
   std::string open_error_;
 
   // The desktop: the window, the folder picker, dropped paths waiting, what was saved.

@@ -21,7 +21,7 @@ struct StudioSettings {
   int bench_frames = 300;
   std::string bench_json, state_json;
   std::vector<std::string> input;  // --input STEP, in order (input_script.h)
-  bool print_options = false;  // --print-options: print what the flags resolve to (JSON) and exit
+  bool print_options = false;      // --print-options: print what the flags resolve to (JSON) and exit
   // Which were given (defaults that depend on others: --points with --bench, --max-fps with --screenshot).
   bool points_given = false, fps_given = false, idle_given = false, tool_given = false;
 };

@@ -23,14 +23,7 @@
 namespace scr {
 namespace {
 
-using studio_test::best_match;
-using studio_test::count_color;
-using studio_test::have_xvfb;
-using studio_test::not_blank;
-using studio_test::run_studio;
-
-fs::path scene() { return test::small_synthetic_scene("room", 160, 120, 4, 2); }
-fs::path scene6() { return test::small_synthetic_scene("room", 160, 120, 4, 6); }
+using namespace studio_test;  // run_studio, best_match, count_color, small_room, ...
 
 void touch(const fs::path& file) {
   fs::create_directories(file.parent_path());
@@ -68,7 +61,7 @@ struct StudioRun {
 
 // scr-studio in screenshot mode with `args` (each --input step is one argument, quoted here).
 StudioRun studio(const test::TempDir& tmp, const std::string& name, const std::string& args,
-           const std::vector<std::string>& steps = {}) {
+                 const std::vector<std::string>& steps = {}) {
   const fs::path png = tmp.path() / (name + ".png"), json = tmp.path() / (name + ".json"),
                  log = tmp.path() / (name + ".log");
   std::string all = args + " --size 1280x800 --output-dir " + (tmp.path() / "out").string() + " --screenshot " +
@@ -175,7 +168,8 @@ TEST(studio, picker_actions_navigate_select_and_choose) {
   EXPECT_EQ(ui::parse_picker_action("enter=a b")->arg, "a b");
   EXPECT_EQ(ui::parse_picker_action("up")->kind, K::kUp);
   EXPECT_EQ(ui::parse_picker_action("recent=/x")->kind, K::kChooseRecent);
-  for (const char* bad : {"enter=", "enter", "up=1", "sideways", "go="}) EXPECT_FALSE(ui::parse_picker_action(bad)) << bad;
+  for (const char* bad : {"enter=", "enter", "up=1", "sideways", "go="})
+    EXPECT_FALSE(ui::parse_picker_action(bad)) << bad;
 }
 
 TEST(studio, plot_zoom_pan_nearest_point_and_csv) {
@@ -241,9 +235,10 @@ TEST(studio, input_steps_and_ui_scale_are_checked_on_the_command_line) {
 TEST(studio, dropped_folders_open_a_scene_a_model_or_the_picker) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed";
   test::TempDir tmp;
-  const fs::path dir = scene(), model = make_model(tmp.path() / "models" / "tiny");
+  const fs::path dir = small_room(), model = make_model(tmp.path() / "models" / "tiny");
   // A scene folder, then a model's model.json (a file stands for its folder): both open, both are remembered.
-  StudioRun r = studio(tmp, "drop", "--panel images", {"drop=" + dir.string(), "drop=" + (model / "model.json").string()});
+  StudioRun r =
+      studio(tmp, "drop", "--panel images", {"drop=" + dir.string(), "drop=" + (model / "model.json").string()});
   ASSERT_EQ(r.rc, 0) << r.log;
   EXPECT_EQ(r.state["scene"], ui::normal_folder_path(dir).string());
   EXPECT_EQ(r.state["model"], ui::normal_folder_path(model).string());
@@ -284,10 +279,10 @@ TEST(studio, picker_navigates_and_opens_a_scene_and_a_model) {
   const fs::path room = test::copy_small_scene(tmp), model = make_model(tmp.path() / "tiny-model");
   fs::create_directories(tmp.path() / "plain" / "inner");
   // Start deep, go up twice, try the plain folder (Open enters it), come back, pick the scene.
-  StudioRun r = studio(tmp, "pick", "--panel images",
-                 {"picker=scene:" + (tmp.path() / "plain" / "inner").string(), "picker:up", "picker:up",
-                  "picker:select=plain", "picker:choose", "picker:up", "picker:select=" + room.filename().string(),
-                  "picker:choose"});
+  StudioRun r = studio(
+      tmp, "pick", "--panel images",
+      {"picker=scene:" + (tmp.path() / "plain" / "inner").string(), "picker:up", "picker:up", "picker:select=plain",
+       "picker:choose", "picker:up", "picker:select=" + room.filename().string(), "picker:choose"});
   ASSERT_EQ(r.rc, 0) << r.log;
   EXPECT_EQ(r.state["scene"], ui::normal_folder_path(room).string());
   EXPECT_FALSE(r.state["picker"]["open"].get<bool>());
@@ -320,12 +315,12 @@ TEST(studio, picker_navigates_and_opens_a_scene_and_a_model) {
 TEST(studio, shortcuts_browse_open_and_save_a_screenshot) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed";
   test::TempDir tmp;
-  const fs::path dir = scene();
+  const fs::path dir = small_room();
   Scene s = Scene::open(dir);
   const std::vector<FrameId> train = s.frames(Split::kTrain);
   // Right, right, left: the second frame; Ctrl+S saves the window showing it; Ctrl+O opens the picker.
   StudioRun r = studio(tmp, "keys", "--scene " + dir.string() + " --panel images",
-                 {"key=right", "key=right", "key=left", "key=ctrl+s", "key=ctrl+o"});
+                       {"key=right", "key=right", "key=left", "key=ctrl+s", "key=ctrl+o"});
   ASSERT_EQ(r.rc, 0) << r.log;
   EXPECT_EQ(r.state["frame"], train[1].name());
   EXPECT_FALSE(r.state["playing"].get<bool>());
@@ -353,7 +348,8 @@ TEST(studio, ui_scale_sets_the_font_and_sizes) {
   // the window's border line.
   auto menu_rows = [](const cv::Mat& img) {
     int rows = 0;
-    for (int y = 0; y < std::min(img.rows, 80); ++y) rows += img.at<cv::Vec3b>(y, img.cols - 3) == cv::Vec3b(36, 36, 36);
+    for (int y = 0; y < std::min(img.rows, 80); ++y)
+      rows += img.at<cv::Vec3b>(y, img.cols - 3) == cv::Vec3b(36, 36, 36);
     return rows;
   };
   const StudioRun one = studio(tmp, "scale1", "");
@@ -373,10 +369,11 @@ TEST(studio, ui_scale_sets_the_font_and_sizes) {
   // (-noreset: else Xvfb forgets the resource when xrdb disconnects).
   if (std::system("command -v xrdb > /dev/null 2>&1") != 0) GTEST_SKIP() << "xrdb not installed";
   const fs::path json = tmp.path() / "dpi.json", log = tmp.path() / "dpi.log";
-  const std::string cmd = "XDG_CONFIG_HOME=" + (tmp.path() / "config").string() + " xvfb-run -a -s '-screen 0 1920x1080x24 -noreset' sh -c \"echo 'Xft.dpi: 192' | xrdb -merge && '" +
-                          (test::build_dir() / "bin" / "scr-studio").string() + "' --size 1280x800 --screenshot " +
-                          (tmp.path() / "dpi.png").string() + " --state-json " + json.string() + "\" > " +
-                          log.string() + " 2>&1";
+  const std::string cmd =
+      "XDG_CONFIG_HOME=" + (tmp.path() / "config").string() +
+      " xvfb-run -a -s '-screen 0 1920x1080x24 -noreset' sh -c \"echo 'Xft.dpi: 192' | xrdb -merge && '" +
+      (test::build_dir() / "bin" / "scr-studio").string() + "' --size 1280x800 --screenshot " +
+      (tmp.path() / "dpi.png").string() + " --state-json " + json.string() + "\" > " + log.string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file_text(log);
   const Json dpi = load_json_file(json);
   EXPECT_EQ(dpi["ui"]["scale"].get<double>(), 2.0);
@@ -386,7 +383,7 @@ TEST(studio, ui_scale_sets_the_font_and_sizes) {
 TEST(studio, plots_save_png_and_csv_read_out_the_nearest_point_and_zoom) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed";
   test::TempDir tmp;
-  const fs::path dir = scene6();
+  const fs::path dir = small_room6();
   const std::string title = "translation error along the sequence";
   const std::string base = "--scene " + dir.string() + " --panel live --oracle 2,0.3 --live fast";
   StudioRun r = studio(tmp, "save", base, {"plot-save=" + title});

@@ -12,6 +12,10 @@
 
 namespace scr::studio_test {
 
+// The small synthetic rooms of the GUI tests (160x120, 4 training frames; 2 or 6 test frames).
+inline fs::path small_room() { return test::small_synthetic_scene("room", 160, 120, 4, 2); }
+inline fs::path small_room6() { return test::small_synthetic_scene("room", 160, 120, 4, 6); }
+
 inline bool have_xvfb() { return std::system("command -v xvfb-run > /dev/null 2>&1") == 0; }
 
 // Runs scr-studio under xvfb-run with `args` (config and cache in `home`); returns the exit status.
