@@ -88,7 +88,8 @@ LiveAction draw_live_panel(const LiveView& view, LivePanelState& st, CoordinateS
     cur = &*(*view.results)[st.position];
   ImGui::BeginGroup();
   if (view.current && !view.current->empty()) {
-    const float w = 200.0f, h = w * view.current->height() / std::max(1, view.current->width());
+    const float w = 200.0f * ImGui::GetFontSize() / 13.0f;  // at the UI scale
+    const float h = w * view.current->height() / std::max(1, view.current->width());
     ImGui::Image(view.current->imgui_id(), ImVec2(w, h));
   }
   if (cur) {
@@ -102,7 +103,9 @@ LiveAction draw_live_panel(const LiveView& view, LivePanelState& st, CoordinateS
       ImGui::Text("%s: no pose", cur->id.name().c_str());
   }
   ImGui::EndGroup();
-  ImGui::SameLine();
+  // The curves beside the frame where they have room (else below it, e.g. at a large UI scale).
+  const float beside = ImGui::GetContentRegionAvail().x - ImGui::GetItemRectSize().x - ImGui::GetStyle().ItemSpacing.x;
+  if (beside > 20 * ImGui::GetFontSize()) ImGui::SameLine();
   ImGui::BeginGroup();
   std::vector<double> x, rot, trans;
   if (view.results)
