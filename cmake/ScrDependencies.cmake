@@ -23,6 +23,8 @@ if(NOT OpenCV_FOUND)
 endif()
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
+# libpng (libpng-dev) writes the PNG files; imgcodecs would too, but Debian's pulls in GDAL (docs/architecture.md).
+find_package(PNG REQUIRED)
 
 # stb (libstb-dev) ships its implementations in libstb; the engine reads images with it, not with imgcodecs.
 find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)

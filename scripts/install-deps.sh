@@ -15,7 +15,8 @@ for arg in "$@"; do
 done
 
 pkgs=(build-essential cmake pkg-config ccache git clang-format
-      libtorch-dev libopenblas0-openmp libopencv-dev libeigen3-dev libgtest-dev libstb-dev nlohmann-json3-dev zlib1g-dev)
+      libtorch-dev libopenblas0-openmp libopencv-dev libeigen3-dev libgtest-dev libstb-dev libpng-dev nlohmann-json3-dev
+      zlib1g-dev)
 # libopenblas0-openmp: LibTorch's CPU convolutions (backward) call BLAS; without it Debian falls back to the
 # reference libblas and training is ~10x slower (docs/training.md).
 if [ "$gui" = 1 ]; then

@@ -14,8 +14,10 @@ void save_framebuffer_png(const std::string& path, int width, int height) {
   glReadBuffer(GL_BACK);
   glReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, rgb.data);
   cv::Mat flipped;
-  cv::flip(rgb, flipped, 0);    // OpenGL's origin is bottom-left
-  write_png(path, flipped, 9);  // screenshots go into docs/: small files are worth the time
+  cv::flip(rgb, flipped, 0);  // OpenGL's origin is bottom-left
+  // Screenshots go into docs/: level 6 (adaptive row filters) comes within a few per cent of level 9's size in a
+  // fraction of its time (docs/benchmarks.md, "PNG writer").
+  write_png(path, flipped, 6);
 }
 
 }  // namespace scr::ui

@@ -1,7 +1,8 @@
-// scr bench data: scene-coordinate throughput (cold and cached) and the cross-frame consistency of the
-// ground-truth coordinates for both registration modes.
+// scr bench data: scene-coordinate throughput (cold and cached), the cross-frame consistency of the
+// ground-truth coordinates for both registration modes, and the PNG writer's size and time on one frame.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -10,6 +11,7 @@
 #include "core/json_io.h"
 #include "core/log.h"
 #include "data/consistency.h"
+#include "data/image_io.h"
 #include "data/scene.h"
 #include "data/synth.h"
 
@@ -28,7 +30,11 @@ int cmd_bench_data(int argc, char** argv) {
       .option("gaps", "LIST", "frame gaps of the consistency pairs (comma-separated)", "3,10,20,39")
       .option("config", "FILE", "scene config JSON (e.g. another depth-to-colour extrinsic)")
       .option("json", "FILE", "write the figures as JSON")
-      .option("resolution", "WxH", "resolution of the throughput figures (default native)");
+      .option("resolution", "WxH", "resolution of the throughput figures (default native)")
+      .option("png-frame", "ID",
+              "frame whose colour and depth files the PNG writer encodes (default: the first "
+              "training frame)")
+      .option("png-repeats", "N", "encodings per image and level (the median time is printed)", "10");
   if (!args.parse(argc, argv)) return 0;
   fs::path scene_dir = args.get("scene");
   fs::path tmp = fs::temp_directory_path() / ("scr-bench-data-" + std::to_string(::getpid()));
@@ -108,6 +114,41 @@ int cmd_bench_data(int argc, char** argv) {
     }
   }
   out["consistency"] = rows;
+
+  // The PNG writer (encode_png) on one frame's colour and 16-bit depth files as read from disk: bytes, median
+  // time and whether the file decodes back to the same pixels, at the levels the project writes with
+  // (-1: the default, cv::imwrite's; 1: scr synth's scenes; 6: screenshots) and at 9.
+  const FrameId png_id = args.get("png-frame").empty() ? frames.front() : FrameId::parse(args.get("png-frame"));
+  const Scene::FramePaths png_paths = cold.paths(png_id);
+  const int repeats = std::max(1, args.get_int("png-repeats"));
+  std::printf("\nPNG writer (encode_png), %s, median of %d:\n", png_id.name().c_str(), repeats);
+  std::printf("  %-6s %5s %12s %10s %7s\n", "image", "level", "bytes", "ms", "exact");
+  Json png_rows = Json::array();
+  for (const char* kind : {"color", "depth"}) {
+    const bool is_color = std::string(kind) == "color";
+    const cv::Mat image = is_color ? read_color_image(png_paths.color) : read_depth_image(png_paths.depth);
+    for (int level : {-1, 1, 6, 9}) {
+      std::vector<double> ms;
+      std::vector<uint8_t> png;
+      for (int r = 0; r < repeats; ++r) {
+        auto t0 = std::chrono::steady_clock::now();
+        png = encode_png(image, level);
+        ms.push_back(1000 * seconds_since(t0));
+      }
+      std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+      const cv::Mat back = is_color ? decode_color_image(png.data(), png.size(), kind)
+                                    : decode_depth_image(png.data(), png.size(), kind);
+      const bool exact = back.size() == image.size() && cv::norm(back, image, cv::NORM_INF) == 0;
+      std::printf("  %-6s %5d %12zu %10.1f %7s\n", kind, level, png.size(), ms[ms.size() / 2], exact ? "yes" : "NO");
+      png_rows.push_back({{"image", kind},
+                          {"frame", png_id.name()},
+                          {"level", level},
+                          {"bytes", png.size()},
+                          {"median_ms", ms[ms.size() / 2]},
+                          {"exact", exact}});
+    }
+  }
+  out["png"] = png_rows;
   std::error_code ec;
   fs::remove_all(tmp, ec);
   if (!args.get("json").empty()) save_json_file(args.get("json"), out);

@@ -1,8 +1,11 @@
 #include "data/image_io.h"
 
+#include <png.h>
 #include <stb_image.h>
 #include <zlib.h>
 
+#include <csetjmp>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 
@@ -25,20 +28,64 @@ void check_size(size_t size, const std::string& name) {
   if (size > static_cast<size_t>(INT32_MAX)) fail(name, "file is too large");
 }
 
-void put_u32(std::vector<uint8_t>& out, uint32_t v) {
-  out.push_back(static_cast<uint8_t>(v >> 24));
-  out.push_back(static_cast<uint8_t>(v >> 16));
-  out.push_back(static_cast<uint8_t>(v >> 8));
-  out.push_back(static_cast<uint8_t>(v));
+// libpng reports errors through a callback that must not return: it keeps the message and longjmps back into
+// png_encode_rows. Nothing with a destructor lives in that function's frame, so the jump skips no cleanup.
+struct PngWriteState {
+  std::vector<uint8_t>* out = nullptr;
+  char error[256] = "";
+};
+
+void png_on_error(png_structp png, png_const_charp message) {
+  auto* state = static_cast<PngWriteState*>(png_get_error_ptr(png));
+  std::snprintf(state->error, sizeof state->error, "%s", message ? message : "unknown libpng error");
+  png_longjmp(png, 1);
 }
 
-void put_chunk(std::vector<uint8_t>& out, const char type[4], const uint8_t* data, size_t size) {
-  put_u32(out, static_cast<uint32_t>(size));
-  size_t start = out.size();
-  out.insert(out.end(), type, type + 4);
-  if (size) out.insert(out.end(), data, data + size);
-  uLong crc = crc32(0L, out.data() + start, static_cast<uInt>(size + 4));
-  put_u32(out, static_cast<uint32_t>(crc));
+void png_on_warning(png_structp, png_const_charp) {}
+
+void png_on_write(png_structp png, png_bytep data, png_size_t size) {
+  auto* state = static_cast<PngWriteState*>(png_get_io_ptr(png));
+  bool ok = true;
+  try {
+    state->out->insert(state->out->end(), data, data + size);
+  } catch (...) {  // no C++ exception may cross libpng's C frames
+    ok = false;
+  }
+  if (!ok) png_error(png, "out of memory");
+}
+
+void png_on_flush(png_structp) {}
+
+// Returns false (with state.error set) when libpng fails.
+bool png_encode_rows(png_structp png, png_infop info, const cv::Mat& image, int compression_level,
+                     PngWriteState& state) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_set_write_fn(png, &state, png_on_write, png_on_flush);
+  const int channels = image.channels();
+  const int bit_depth = image.depth() == CV_16U ? 16 : 8;
+  const int color_type = channels == 1 ? PNG_COLOR_TYPE_GRAY : channels == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGBA;
+  png_set_IHDR(png, info, static_cast<png_uint_32>(image.cols), static_cast<png_uint_32>(image.rows), bit_depth,
+               color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  if (compression_level < 0 && bit_depth == 8) {
+    // cv::imwrite's default: the Sub filter on every row, zlib's fastest level with run-length matching.
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+    png_set_compression_level(png, Z_BEST_SPEED);
+    png_set_compression_strategy(png, Z_RLE);
+  } else if (compression_level < 0) {
+    // 16-bit: a filtered sample is two bytes, whose repeats run-length matching cannot find (cv::imwrite's
+    // default writes a 7-Scenes depth frame 19 % larger than this); the Paeth filter, which predicts a smooth
+    // surface from three neighbours, with zlib's fastest level and its default matching.
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
+    png_set_compression_level(png, Z_BEST_SPEED);
+  } else {
+    png_set_compression_level(png, compression_level);  // libpng's adaptive filter choice per row
+  }
+  png_write_info(png, info);
+  const uint16_t one = 1;
+  if (bit_depth == 16 && *reinterpret_cast<const uint8_t*>(&one) == 1) png_set_swap(png);  // PNG is big-endian
+  for (int y = 0; y < image.rows; ++y) png_write_row(png, image.ptr<uint8_t>(y));
+  png_write_end(png, info);
+  return true;
 }
 
 }  // namespace
@@ -82,45 +129,27 @@ cv::Mat read_depth_image(const fs::path& path) {
 }
 
 std::vector<uint8_t> encode_png(const cv::Mat& image, int compression_level) {
-  int channels = image.channels();
-  int depth = image.depth();
+  const int channels = image.channels();
+  const int depth = image.depth();
   if (!((depth == CV_8U && (channels == 1 || channels == 3 || channels == 4)) || (depth == CV_16U && channels == 1)))
     throw Error("encode_png: unsupported image type (need 8-bit grey/RGB/RGBA or 16-bit grey)");
-  const int bytes_per_sample = depth == CV_16U ? 2 : 1;
-  const size_t row_bytes = static_cast<size_t>(image.cols) * channels * bytes_per_sample;
-  // Filter type 0 (none) per row; 16-bit samples are big-endian in PNG.
-  std::vector<uint8_t> raw((row_bytes + 1) * image.rows);
-  for (int y = 0; y < image.rows; ++y) {
-    uint8_t* dst = raw.data() + y * (row_bytes + 1);
-    dst[0] = 0;
-    if (depth == CV_16U) {
-      const uint16_t* src = image.ptr<uint16_t>(y);
-      for (int x = 0; x < image.cols; ++x) {
-        dst[1 + 2 * x] = static_cast<uint8_t>(src[x] >> 8);
-        dst[2 + 2 * x] = static_cast<uint8_t>(src[x] & 0xff);
-      }
-    } else {
-      std::memcpy(dst + 1, image.ptr<uint8_t>(y), row_bytes);
-    }
+  if (compression_level < -1 || compression_level > 9)
+    throw Error("encode_png: compression level " + std::to_string(compression_level) +
+                " is not -1 (the fast default) or 0..9");
+  if (image.empty()) throw Error("encode_png: the image is empty (a PNG has at least one pixel)");
+  std::vector<uint8_t> out;
+  out.reserve(image.total() * image.elemSize() / 2);
+  PngWriteState state;
+  state.out = &out;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, png_on_error, png_on_warning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    throw Error("encode_png: cannot create libpng's write structures");
   }
-  uLongf compressed_size = compressBound(static_cast<uLong>(raw.size()));
-  std::vector<uint8_t> compressed(compressed_size);
-  if (compress2(compressed.data(), &compressed_size, raw.data(), static_cast<uLong>(raw.size()), compression_level) !=
-      Z_OK)
-    throw Error("encode_png: zlib compression failed");
-
-  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  std::vector<uint8_t> ihdr;
-  put_u32(ihdr, static_cast<uint32_t>(image.cols));
-  put_u32(ihdr, static_cast<uint32_t>(image.rows));
-  ihdr.push_back(static_cast<uint8_t>(8 * bytes_per_sample));
-  ihdr.push_back(channels == 1 ? 0 : channels == 3 ? 2 : 6);  // grey, RGB, RGBA
-  ihdr.push_back(0);                                          // deflate
-  ihdr.push_back(0);                                          // adaptive filtering
-  ihdr.push_back(0);                                          // no interlace
-  put_chunk(out, "IHDR", ihdr.data(), ihdr.size());
-  put_chunk(out, "IDAT", compressed.data(), compressed_size);
-  put_chunk(out, "IEND", nullptr, 0);
+  const bool ok = png_encode_rows(png, info, image, compression_level, state);
+  png_destroy_write_struct(&png, &info);
+  if (!ok) throw Error(std::string("encode_png: libpng: ") + state.error);
   return out;
 }
 

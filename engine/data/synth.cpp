@@ -374,7 +374,7 @@ void SynthOptions::check() const {
   check_range("test_frames", test_frames, 1, 100000);
   check_range("max_range_m", max_range_m, 0.5, 60.0);
   check_range("threads", threads, 0, 1024);
-  check_range("png_level", png_level, 0, 9);
+  check_range("png_level", png_level, -1, 9);
   check_that(train_sequences + test_sequences <= 99, "train_sequences + test_sequences", "at most 99");
 }
 

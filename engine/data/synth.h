@@ -29,7 +29,7 @@ struct SynthOptions {
   int test_frames = 100;     // frames per test sequence
   double max_range_m = 5.0;  // Kinect-like range: farther surfaces (and the void) give depth 65535
   int threads = 0;           // 0 = all hardware threads
-  int png_level = 1;         // zlib level for the PNGs (1: fast, larger files)
+  int png_level = 1;         // PNG level (encode_png): 1 = adaptive row filters, zlib level 1; -1 = the fast default
 
   void check() const;
 };

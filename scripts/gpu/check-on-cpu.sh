@@ -29,13 +29,14 @@ out="$build/out"
 run=("$root/scripts/gpu/run-on-device.sh" --smoke --device cpu --torch-prefix "$torch_dir" --build "$build" --out "$out" --budget-s 5400 --limits-x 10)
 
 # What to hide: the -dev packages' folders and files, and the packages' shared libraries (only OpenCV's five:
-# Debian's LibTorch itself links OpenCV's highgui, imgcodecs, ... which stay).
+# Debian's LibTorch itself links OpenCV's highgui, imgcodecs, ... which stay, and so does libpng16.so.16, which
+# imgcodecs loads; libpng's headers go, and /usr/include/png.h with them, a link into libpng16/).
 hide_dirs=(/usr/include/opencv4 /usr/include/eigen3 /usr/include/nlohmann /usr/include/stb /usr/include/gtest
-           /usr/include/gmock /usr/lib/x86_64-linux-gnu/cmake/opencv4 /usr/share/eigen3 /usr/share/cmake/nlohmann_json
-           /usr/lib/x86_64-linux-gnu/cmake/GTest)
+           /usr/include/gmock /usr/include/libpng16 /usr/lib/x86_64-linux-gnu/cmake/opencv4 /usr/share/eigen3
+           /usr/share/cmake/nlohmann_json /usr/lib/x86_64-linux-gnu/cmake/GTest)
 hide_files=(/usr/include/zlib.h /usr/include/zconf.h /usr/lib/x86_64-linux-gnu/libz.so /usr/lib/x86_64-linux-gnu/libz.a
             /usr/lib/x86_64-linux-gnu/libopencv_{core,imgproc,calib3d,features2d,flann}.*
-            /usr/lib/x86_64-linux-gnu/libstb.* /usr/lib/x86_64-linux-gnu/libgtest*
+            /usr/lib/x86_64-linux-gnu/libstb.* /usr/lib/x86_64-linux-gnu/libpng16.a /usr/lib/x86_64-linux-gnu/libgtest*
             /usr/lib/x86_64-linux-gnu/libgmock*)
 if [ "$(id -u)" = 0 ] && unshare --mount --propagation private true 2>/dev/null; then
   echo "check-on-cpu.sh: building against the unpacked packages only (system copies hidden)" >&2

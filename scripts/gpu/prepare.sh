@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The GPU run's prepare step, on this (CPU) machine: downloads the Debian packages of scripts/gpu/packages.txt
 # with `apt-get download` into .gpu-run/debs/ (git ignores .gpu-run/), unpacks them into a scratch prefix and
-# checks with ldd that the OpenCV and stb libraries find every library they need inside it (or in glibc,
+# checks with ldd that the OpenCV, stb and libpng libraries find every library they need inside it (or in glibc,
 # libstdc++, libgcc, zlib). Then one device call carries .gpu-run:
 #   scripts/gpu/prepare.sh
 #   device run, carry [".gpu-run"]:  scripts/gpu/run-on-device.sh --out "$OUT"
@@ -35,7 +35,7 @@ for d in "$debs"/*.deb; do dpkg -x "$d" "$scratch"; done
 # As run-on-device.sh sets them (libz.so.1 is the system's there: every machine has one).
 libdirs="$scratch/usr/lib/x86_64-linux-gnu:$scratch/usr/lib/x86_64-linux-gnu/blas:$scratch/usr/lib/x86_64-linux-gnu/lapack"
 bad=0
-for lib in "$scratch"/usr/lib/x86_64-linux-gnu/libopencv_{core,imgproc,calib3d}.so "$scratch"/usr/lib/x86_64-linux-gnu/libstb.so; do
+for lib in "$scratch"/usr/lib/x86_64-linux-gnu/libopencv_{core,imgproc,calib3d}.so "$scratch"/usr/lib/x86_64-linux-gnu/lib{stb,png16}.so; do
   [ -e "$lib" ] || { echo "prepare.sh: $lib is not in the packages" >&2; bad=1; continue; }
   while read -r name _ path _; do
     case "$name" in linux-vdso*|libc.so*|libm.so*|libstdc++.so*|libgcc_s.so*|ld-linux*|libpthread*|libdl.so*|librt.so*|libz.so.1) continue ;; esac

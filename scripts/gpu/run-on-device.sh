@@ -161,7 +161,7 @@ step configure 90 cmake -S "$root" -B "$build" "${generator[@]}" -DCMAKE_BUILD_T
 step build 300 run_scr cmake --build "$build" -j"$jobs"
 if [ -x "$scr" ]; then
   # Where the program's libraries came from: the prefix's OpenCV, PyTorch's LibTorch.
-  LD_LIBRARY_PATH="$libdirs" ldd "$scr" | grep -E 'opencv|torch|c10|stb|tbb|not found' | tee -a "$log" | sed 's/^/  /'
+  LD_LIBRARY_PATH="$libdirs" ldd "$scr" | grep -E 'opencv|torch|c10|stb|png|tbb|not found' | tee -a "$log" | sed 's/^/  /'
 fi
 
 # --- test --------------------------------------------------------------------------------------------------

@@ -108,6 +108,62 @@ TEST(data, png_round_trip_8_and_16_bit) {
   EXPECT_NE(e.find("16-bit"), std::string::npos);
 }
 
+TEST(data, png_every_level_is_exact_for_every_type) {
+  // 16-bit depth must come back bit for bit at every level (the edges 0, 255, 256, 65534, 65535 included), and
+  // so must 8-bit grey / RGB / RGBA (read back as RGB: grey is replicated, alpha dropped).
+  Rng rng(11);
+  cv::Mat depth(31, 47, CV_16UC1), color(31, 47, CV_8UC3), grey(31, 47, CV_8UC1), rgba(31, 47, CV_8UC4);
+  for (int i = 0; i < static_cast<int>(depth.total()); ++i)
+    depth.ptr<uint16_t>()[i] = static_cast<uint16_t>(rng.below(65536));
+  const uint16_t edges[] = {0, 1, 255, 256, 65534, 65535};
+  for (int i = 0; i < 6; ++i) depth.at<uint16_t>(0, i) = edges[i];
+  for (cv::Mat* m : {&color, &grey, &rgba})
+    for (size_t i = 0; i < m->total() * m->channels(); ++i) m->data[i] = static_cast<uint8_t>(rng.below(256));
+  cv::Mat grey_rgb, rgba_rgb;
+  cv::merge(std::vector<cv::Mat>{grey, grey, grey}, grey_rgb);
+  cv::mixChannels(rgba, rgba_rgb = cv::Mat(rgba.size(), CV_8UC3), {0, 0, 1, 1, 2, 2});
+  for (int level : {-1, 0, 1, 6, 9}) {
+    SCOPED_TRACE("level " + std::to_string(level));
+    std::vector<uint8_t> png = encode_png(depth, level);
+    EXPECT_EQ(cv::norm(decode_depth_image(png.data(), png.size(), "d"), depth, cv::NORM_INF), 0);
+    png = encode_png(color, level);
+    EXPECT_EQ(cv::norm(decode_color_image(png.data(), png.size(), "c"), color, cv::NORM_INF), 0);
+    png = encode_png(grey, level);
+    EXPECT_EQ(cv::norm(decode_color_image(png.data(), png.size(), "g"), grey_rgb, cv::NORM_INF), 0);
+    png = encode_png(rgba, level);
+    EXPECT_EQ(cv::norm(decode_color_image(png.data(), png.size(), "a"), rgba_rgb, cv::NORM_INF), 0);
+  }
+  // A non-continuous view (a region of a larger image) is written row by row.
+  cv::Mat roi = depth(cv::Rect(3, 2, 20, 10));
+  std::vector<uint8_t> png = encode_png(roi);
+  EXPECT_EQ(cv::norm(decode_depth_image(png.data(), png.size(), "roi"), roi, cv::NORM_INF), 0);
+}
+
+TEST(data, png_writer_filters_rows) {
+  // A tilted plane's depth (d = 1000 + 3u + 2v mm): no two rows share a run of values, so deflate alone at level
+  // 1 keeps almost a tenth of the bytes (58.9 kB of 614 kB: the writer without row filters); with a row
+  // filter each row is nearly one repeated step, and the file is a small fraction of that.
+  cv::Mat plane(480, 640, CV_16UC1);
+  for (int v = 0; v < plane.rows; ++v)
+    for (int u = 0; u < plane.cols; ++u) plane.at<uint16_t>(v, u) = static_cast<uint16_t>(1000 + 3 * u + 2 * v);
+  const size_t raw_bytes = plane.total() * 2;
+  for (int level : {-1, 1}) {
+    const size_t bytes = encode_png(plane, level).size();
+    EXPECT_LT(bytes, raw_bytes / 40) << "level " << level << ": " << bytes << " bytes of " << raw_bytes;
+  }
+}
+
+TEST(data, png_writer_rejects_what_it_cannot_write) {
+  EXPECT_NE(error_of([] { encode_png(cv::Mat(4, 4, CV_32FC1, cv::Scalar(0))); }).find("unsupported"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { encode_png(cv::Mat(4, 4, CV_8UC3), 10); }).find("compression level 10"), std::string::npos);
+  EXPECT_NE(error_of([] { encode_png(cv::Mat(0, 0, CV_8UC3)); }).find("empty"), std::string::npos);
+  test::TempDir dir;
+  const fs::path target = dir.path() / "no-such-folder" / "x.png";
+  EXPECT_NE(error_of([&] { write_png(target, cv::Mat(2, 2, CV_8UC1, cv::Scalar(0)), 11); }).find(target.string()),
+            std::string::npos);
+}
+
 TEST(data, truncated_and_corrupt_images_are_errors_naming_the_file) {
   test::TempDir dir;
   cv::Mat depth(48, 64, CV_16UC1, cv::Scalar(1234));

@@ -4,6 +4,7 @@
 #include "common/test_support.h"
 #include "core/error.h"
 #include "data/consistency.h"
+#include "data/image_io.h"
 #include "data/scene.h"
 
 namespace scr {
@@ -72,6 +73,21 @@ TEST(data, real_stairs_sample_reads_jpg_colour) {
   EXPECT_EQ(f.width(), 640);
   EXPECT_EQ(f.color.type(), CV_8UC3);
   EXPECT_GT(f.valid_count(), 1000);
+}
+
+TEST(data, real_frame_png_written_exactly) {
+  // A real colour frame and its 16-bit depth (0 = invalid) written by encode_png come back bit for bit at the
+  // default level and scr synth's; the figures of `scr bench data` are docs/benchmarks.md's.
+  SCR_REQUIRE_TEST_DATA(root);
+  const fs::path dir = root / "redkitchen-mini" / "seq-01";
+  const cv::Mat color = read_color_image(dir / "frame-000150.color.png");
+  const cv::Mat depth = read_depth_image(dir / "frame-000150.depth.png");
+  for (int level : {-1, 1}) {
+    std::vector<uint8_t> png = encode_png(color, level);
+    EXPECT_EQ(cv::norm(decode_color_image(png.data(), png.size(), "color"), color, cv::NORM_INF), 0) << level;
+    png = encode_png(depth, level);
+    EXPECT_EQ(cv::norm(decode_depth_image(png.data(), png.size(), "depth"), depth, cv::NORM_INF), 0) << level;
+  }
 }
 
 }  // namespace scr
