@@ -48,16 +48,16 @@ cv::Mat depth_from_coords(const cv::Mat& coords, const Rigid3& world_from_cam) {
 }
 
 cv::Vec3b heat_color(float t) {
-  // Piecewise-linear approximation of Google's Turbo map through 6 stops.
-  static const float stops[6][3] = {{48, 18, 59},   {40, 130, 240}, {30, 220, 170},
-                                    {170, 240, 40}, {250, 160, 30}, {180, 20, 10}};
+  // OpenCV's Turbo map as a 256-entry table, made once by applying it to a ramp (it returns BGR).
+  static const cv::Mat table = [] {
+    cv::Mat ramp(1, 256, CV_8UC1), bgr, rgb;
+    for (int i = 0; i < 256; ++i) ramp.at<uint8_t>(0, i) = static_cast<uint8_t>(i);
+    cv::applyColorMap(ramp, bgr, cv::COLORMAP_TURBO);
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    return rgb;
+  }();
   if (!std::isfinite(t)) return kInvalidColor;
-  t = std::clamp(t, 0.0f, 1.0f) * 5.0f;
-  int i = std::min(4, static_cast<int>(t));
-  float f = t - i;
-  cv::Vec3b c;
-  for (int k = 0; k < 3; ++k) c[k] = static_cast<uint8_t>(std::lround(stops[i][k] * (1 - f) + stops[i + 1][k] * f));
-  return c;
+  return table.at<cv::Vec3b>(0, static_cast<int>(std::lround(std::clamp(t, 0.0f, 1.0f) * 255.0f)));
 }
 
 cv::Mat colorize(const cv::Mat& values, float lo, float hi) {

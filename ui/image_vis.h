@@ -30,7 +30,8 @@ cv::Mat coords_to_rgb(const cv::Mat& coords, const Bounds3& bounds);
 // z of cam_from_world * p_world.
 cv::Mat depth_from_coords(const cv::Mat& coords, const Rigid3& world_from_cam);
 
-// The "turbo"-like colour map used by the Studio: t in [0, 1] -> RGB (blue, cyan, green, yellow, red).
+// Google's Turbo colour map (OpenCV's COLORMAP_TURBO, 256 steps) used by the Studio: t in [0, 1] (clamped) -> RGB
+// (dark blue, blue, cyan, green, yellow, red, dark red); NaN -> kInvalidColor.
 cv::Vec3b heat_color(float t);
 // CV_32FC1 values (NaN invalid) -> CV_8UC3 RGB with heat_color((v - lo) / (hi - lo)).
 cv::Mat colorize(const cv::Mat& values, float lo, float hi);

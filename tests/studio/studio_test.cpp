@@ -256,6 +256,30 @@ TEST(studio, coordinate_image_maps_the_box_to_rgb) {
   EXPECT_TRUE(std::isnan(err.at<float>(0, 2)));
 }
 
+TEST(studio, heat_colors_run_from_blue_through_green_to_red) {
+  // Turbo's shape: blue-dominant at 0, green-dominant in the middle, red-dominant at 1; clamped outside [0, 1];
+  // NaN is the invalid colour; colorize maps (v - lo) / (hi - lo) through the same table.
+  const cv::Vec3b lo = ui::heat_color(0.0f), mid = ui::heat_color(0.5f), hi = ui::heat_color(1.0f);
+  EXPECT_GT(lo[2], lo[0]);
+  EXPECT_GT(mid[1], mid[0]);
+  EXPECT_GT(mid[1], mid[2]);
+  EXPECT_GT(hi[0], hi[2]);
+  EXPECT_EQ(ui::heat_color(-3.0f), lo);
+  EXPECT_EQ(ui::heat_color(7.0f), hi);
+  EXPECT_EQ(ui::heat_color(NAN), ui::kInvalidColor);
+  EXPECT_NE(ui::heat_color(0.25f), ui::heat_color(0.75f));
+  cv::Mat values(1, 4, CV_32FC1);
+  values.at<float>(0, 0) = 2.0f;
+  values.at<float>(0, 1) = 3.0f;
+  values.at<float>(0, 2) = 4.0f;
+  values.at<float>(0, 3) = NAN;
+  cv::Mat rgb = ui::colorize(values, 2.0f, 4.0f);
+  EXPECT_EQ(rgb.at<cv::Vec3b>(0, 0), lo);
+  EXPECT_EQ(rgb.at<cv::Vec3b>(0, 1), mid);
+  EXPECT_EQ(rgb.at<cv::Vec3b>(0, 2), hi);
+  EXPECT_EQ(rgb.at<cv::Vec3b>(0, 3), ui::kInvalidColor);
+}
+
 TEST(studio, depth_from_coords_is_the_camera_z) {
   PinholeCamera cam{4, 3, 2, 2, 1.5, 1};
   Rigid3 world_from_cam(rotation_from_axis_angle({0.1, -0.2, 0.3}), {1, 2, 3});
