@@ -21,6 +21,12 @@ if(SCR_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${SCR_CCACHE})
 endif()
 
+# `cmake --install build --prefix P`: P/bin/scr, P/bin/scr-studio (with the GUI), P/share/doc/scr-studio (LICENSE,
+# README, docs). The programs read no files of their own at run time, so an installed copy runs from anywhere.
+# A library found outside the system's folders (a pip LibTorch) stays on the installed programs' RPATH.
+include(GNUInstallDirs)
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)
+
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(ScrDependencies)
 include(ScrModule)
@@ -30,6 +36,8 @@ add_subdirectory(app)
 if(SCR_BUILD_GUI)
   add_subdirectory(ui)
 endif()
+install(FILES LICENSE README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 if(SCR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

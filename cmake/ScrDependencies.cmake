@@ -62,9 +62,12 @@ if(SCR_BUILD_GUI)
   find_package(glfw3 3.3 REQUIRED)
   find_path(IMGUI_INCLUDE_DIR imgui.h PATH_SUFFIXES imgui REQUIRED)
   find_library(IMGUI_LIBRARY imgui REQUIRED)
-  # Debian's libimgui-dev ships the GLFW / OpenGL3 backends as example sources: compile them from there.
-  find_path(IMGUI_BACKEND_DIR imgui_impl_glfw.cpp
-            PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH REQUIRED)
+  # Debian's libimgui-dev ships the GLFW / OpenGL3 backends as example sources: compile them from there
+  # (cmake/ScrImguiBackends.cmake: what is missing on a system whose dpkg leaves /usr/share/doc out, and the fix).
+  include(ScrImguiBackends)
+  set(IMGUI_BACKEND_DIR "${SCR_IMGUI_BACKEND_DEFAULT_DIR}" CACHE PATH
+      "folder with Dear ImGui's imgui_impl_glfw.cpp and imgui_impl_opengl3.cpp")
+  scr_require_imgui_backends("${IMGUI_BACKEND_DIR}")
 endif()
 
 # Warnings for the project's own code only.

@@ -3,6 +3,11 @@
 # touched and apt is not called at all when nothing is missing.
 #   scripts/install-deps.sh          everything (engine, scr, scr-studio, tests)
 #   scripts/install-deps.sh --no-gui without GLFW / ImGui / Xvfb (servers)
+# With the GUI it also makes sure Dear ImGui's backend sources are there: libimgui-dev ships them under
+# /usr/share/doc, which minimal images tell dpkg to leave out; then the package is reinstalled with that folder
+# kept (a --path-include given to dpkg on the command line, which outranks the images' dpkg.cfg.d files).
+# SCR_DEPS_DRY_RUN=1 prints the apt commands instead of running them; SCR_IMGUI_BACKEND_DIR (tests) is the
+# folder looked at (default /usr/share/doc/libimgui-dev/examples/backends).
 set -euo pipefail
 
 gui=1
@@ -27,16 +32,47 @@ missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-if [ "${#missing[@]}" -eq 0 ]; then
+backends="${SCR_IMGUI_BACKEND_DIR:-/usr/share/doc/libimgui-dev/examples/backends}"
+backends_present() { [ -f "$backends/imgui_impl_glfw.cpp" ] && [ -f "$backends/imgui_impl_opengl3.cpp" ]; }
+reinstall_imgui=0
+# Only when libimgui-dev is already installed: a fresh install below gets the folder from the same option.
+if [ "$gui" = 1 ] && [[ " ${missing[*]} " != *" libimgui-dev "* ]] && ! backends_present; then
+  reinstall_imgui=1
+fi
+if [ "${#missing[@]}" -eq 0 ] && [ "$reinstall_imgui" = 0 ]; then
   exit 0
 fi
 
-echo "install-deps.sh: installing ${missing[*]}" >&2
+run() {
+  if [ "${SCR_DEPS_DRY_RUN:-0}" = 1 ]; then
+    echo "install-deps.sh: would run: $*"
+  else
+    "$@"
+  fi
+}
 sudo=""
-if [ "$(id -u)" != 0 ]; then
-  command -v sudo >/dev/null || { echo "install-deps.sh: need root (or sudo) to install: ${missing[*]}" >&2; exit 1; }
+if [ "$(id -u)" != 0 ] && [ "${SCR_DEPS_DRY_RUN:-0}" != 1 ]; then
+  todo="${missing[*]}"
+  [ "$reinstall_imgui" = 1 ] && todo="$todo libimgui-dev (reinstall)"
+  command -v sudo >/dev/null || { echo "install-deps.sh: need root (or sudo) to install: $todo" >&2; exit 1; }
   sudo=sudo
 fi
 export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# Keeps libimgui-dev's backend sources whatever path-exclude the system's dpkg.cfg.d holds.
+keep_backends=(-o "Dpkg::Options::=--path-include=/usr/share/doc/libimgui-dev/*")
+run $sudo apt-get update -qq
+if [ "${#missing[@]}" -gt 0 ]; then
+  echo "install-deps.sh: installing ${missing[*]}" >&2
+  run $sudo apt-get install -y -qq --no-install-recommends "${keep_backends[@]}" "${missing[@]}"
+fi
+if [ "$reinstall_imgui" = 1 ]; then
+  excluding="$(grep -ls '^[[:space:]]*path-exclude.*/usr/share/doc' /etc/dpkg/dpkg.cfg.d/* 2>/dev/null | tr '\n' ' ' || true)"
+  echo "install-deps.sh: libimgui-dev is installed but $backends is missing (dpkg leaves /usr/share/doc out:" \
+       "${excluding:-no path-exclude found in /etc/dpkg/dpkg.cfg.d}); reinstalling it with that folder kept" >&2
+  run $sudo apt-get install -y -qq --no-install-recommends --reinstall "${keep_backends[@]}" libimgui-dev
+fi
+if [ "$gui" = 1 ] && [ "${SCR_DEPS_DRY_RUN:-0}" != 1 ] && ! backends_present; then
+  echo "install-deps.sh: $backends is still missing after installing libimgui-dev; the GUI cannot be built" \
+       "(configure with -DSCR_BUILD_GUI=OFF for scr alone)" >&2
+  exit 1
+fi

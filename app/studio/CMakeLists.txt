@@ -10,3 +10,4 @@ add_executable(
 target_include_directories(scr-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(scr-studio PRIVATE scr::ui scr_app_args scr_warnings)
 set_target_properties(scr-studio PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+install(TARGETS scr-studio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
