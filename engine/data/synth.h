@@ -29,7 +29,7 @@ struct SynthOptions {
   int test_frames = 100;     // frames per test sequence
   double max_range_m = 5.0;  // Kinect-like range: farther surfaces (and the void) give depth 65535
   int threads = 0;           // 0 = all hardware threads
-  int png_level = 1;         // PNG level (encode_png): 1 = adaptive row filters, zlib level 1; -1 = the fast default
+  int png_level = -1;        // encode_png's level: -1 = its fast default; 0..9 = adaptive filters, smaller, slower
 
   void check() const;
 };
