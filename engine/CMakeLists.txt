@@ -1,4 +1,4 @@
-# Engine modules, bottom to top (../shared/docs/architecture.md). Each is its own library target.
+# Engine modules, bottom to top (docs/architecture.md). Each is its own library target.
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(data)

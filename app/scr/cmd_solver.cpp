@@ -1,5 +1,6 @@
 // Solver commands: scr localize (--oracle: ground-truth scene coordinates through the solver and the
-// evaluation; the network mode comes with the model work), scr bench solver (ours against OpenCV).
+// evaluation; --model: the network mode, localize_with_model in cmd_net.cpp), scr bench solver (ours against
+// OpenCV).
 #include <cmath>
 #include <cstdio>
 #include <sstream>

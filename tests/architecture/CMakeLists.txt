@@ -1,5 +1,5 @@
-# The layering rules of ../shared/docs/architecture.md, checked on the source tree: no GUI header in engine/,
-# no torch header outside engine/net, engine/train (and app/ files that must touch tensors).
+# The layering rules of docs/architecture.md, checked on the source tree: no GUI header in engine/, no torch
+# header outside engine/net, engine/train (and app/ files that must touch tensors), no imgcodecs in engine/.
 add_test(NAME architecture.engine_has_no_gui_includes
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DCHECK=gui -P ${CMAKE_CURRENT_SOURCE_DIR}/check_includes.cmake)
 add_test(NAME architecture.torch_only_in_net_and_train
@@ -10,3 +10,10 @@ add_test(NAME architecture.engine_has_no_imgcodecs
 add_test(NAME style.clang_format
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
 set_tests_properties(style.clang_format PROPERTIES SKIP_REGULAR_EXPRESSION "clang-format not found")
+# The Markdown files point only at files inside the repository (links, and the .md paths they name); the
+# second test shows the check fails on each kind of broken link.
+add_test(NAME docs.markdown_links_resolve
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_links.cmake)
+add_test(NAME docs.link_check_reports_broken_links
+         COMMAND ${CMAKE_COMMAND} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/link-check-selftest
+                 -DCHECKER=${CMAKE_CURRENT_SOURCE_DIR}/check_links.cmake -P ${CMAKE_CURRENT_SOURCE_DIR}/check_links_selftest.cmake)
