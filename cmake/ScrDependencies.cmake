@@ -67,6 +67,9 @@ if(SCR_BUILD_GUI)
   include(ScrImguiBackends)
   set(IMGUI_BACKEND_DIR "${SCR_IMGUI_BACKEND_DEFAULT_DIR}" CACHE PATH
       "folder with Dear ImGui's imgui_impl_glfw.cpp and imgui_impl_opengl3.cpp")
+  if(IMGUI_BACKEND_DIR MATCHES "NOTFOUND$")  # left in the cache by a failed search of an earlier configure
+    set_property(CACHE IMGUI_BACKEND_DIR PROPERTY VALUE "${SCR_IMGUI_BACKEND_DEFAULT_DIR}")
+  endif()
   scr_require_imgui_backends("${IMGUI_BACKEND_DIR}")
 endif()
 

@@ -35,15 +35,19 @@ function(scr_require_imgui_backends dir)
     endforeach()
     if(excluding)
       string(REPLACE ";" ", " excluding "${excluding}")
-      set(why " This system's dpkg leaves /usr/share/doc out (path-exclude in ${excluding}), so installing "
-              "libimgui-dev did not put them there.")
+      string(CONCAT why " This system's dpkg leaves /usr/share/doc out (path-exclude in ${excluding}), so "
+             "installing libimgui-dev did not put them there.")
     elseif(NOT EXISTS /usr/share/doc/libimgui-dev)
       set(why " Is libimgui-dev installed? (dpkg -s libimgui-dev)")
     endif()
   endif()
+  set(where "in that folder")
+  if(NOT dir STREQUAL SCR_IMGUI_BACKEND_DEFAULT_DIR)
+    set(where "under ${SCR_IMGUI_BACKEND_DEFAULT_DIR}")
+  endif()
   string(CONCAT text
          "Dear ImGui's GLFW / OpenGL3 backend sources are missing: ${dir} has no ${missing}. Debian's libimgui-dev "
-         "ships them only under ${SCR_IMGUI_BACKEND_DEFAULT_DIR}.${why}\n"
+         "ships them only ${where}.${why}\n"
          "Fix it with one of:\n"
          "  scripts/install-deps.sh    (as root or with sudo: reinstalls libimgui-dev with that folder kept)\n"
          "  apt-get install --reinstall -o 'Dpkg::Options::=--path-include=/usr/share/doc/libimgui-dev/*' libimgui-dev\n"

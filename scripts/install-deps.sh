@@ -66,9 +66,11 @@ if [ "${#missing[@]}" -gt 0 ]; then
   run $sudo apt-get install -y -qq --no-install-recommends "${keep_backends[@]}" "${missing[@]}"
 fi
 if [ "$reinstall_imgui" = 1 ]; then
-  excluding="$(grep -ls '^[[:space:]]*path-exclude.*/usr/share/doc' /etc/dpkg/dpkg.cfg.d/* 2>/dev/null | tr '\n' ' ' || true)"
-  echo "install-deps.sh: libimgui-dev is installed but $backends is missing (dpkg leaves /usr/share/doc out:" \
-       "${excluding:-no path-exclude found in /etc/dpkg/dpkg.cfg.d}); reinstalling it with that folder kept" >&2
+  excluding="$(grep -ls '^[[:space:]]*path-exclude.*/usr/share/doc' /etc/dpkg/dpkg.cfg.d/* 2>/dev/null | paste -sd ' ' || true)"
+  why="no path-exclude of /usr/share/doc found in /etc/dpkg/dpkg.cfg.d"
+  [ -n "$excluding" ] && why="dpkg leaves /usr/share/doc out: $excluding"
+  echo "install-deps.sh: libimgui-dev is installed but $backends is missing ($why);" \
+       "reinstalling it with that folder kept" >&2
   run $sudo apt-get install -y -qq --no-install-recommends --reinstall "${keep_backends[@]}" libimgui-dev
 fi
 if [ "$gui" = 1 ] && [ "${SCR_DEPS_DRY_RUN:-0}" != 1 ] && ! backends_present; then
