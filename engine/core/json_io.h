@@ -10,6 +10,9 @@ namespace scr {
 
 using Json = nlohmann::json;
 
+// Parses `text` (a file's content; `where` names it in errors): invalid JSON, a number beyond double's range
+// (1e999) and the like are scr::Error "<where>: invalid JSON: ...". load_json_file = read_file_text + this.
+Json parse_json_text(const std::string& text, const std::string& where);
 Json load_json_file(const fs::path& path);
 void save_json_file(const fs::path& path, const Json& json);
 

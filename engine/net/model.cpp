@@ -15,44 +15,6 @@
 
 namespace scr {
 
-Json ModelConfig::to_json() const {
-  return {{"width", width},
-          {"batch_norm", batch_norm},
-          {"levels", levels},
-          {"input_width", input_width},
-          {"input_height", input_height},
-          {"centre", {centre.x(), centre.y(), centre.z()}}};
-}
-
-ModelConfig ModelConfig::from_json(const Json& j, const std::string& where) {
-  ModelConfig c;
-  json_get(j, "width", c.width, where);
-  json_get(j, "batch_norm", c.batch_norm, where);
-  json_get(j, "levels", c.levels, where);  // models from before the option have none: 7, Table 1
-  json_get(j, "input_width", c.input_width, where);
-  json_get(j, "input_height", c.input_height, where);
-  if (j.contains("centre")) {
-    std::vector<double> v;
-    json_get(j, "centre", v, where);
-    if (v.size() != 3) fail(where, "centre must be 3 numbers");
-    c.centre = Eigen::Vector3d(v[0], v[1], v[2]);
-  }
-  try {
-    c.check();
-  } catch (const Error& e) {
-    fail(where, e.what());
-  }
-  return c;
-}
-
-void ModelConfig::check() const {
-  check_range("width", width, 0.05, 4.0);
-  check_range("levels", levels, 1, 7);
-  check_range("input_width", input_width, 16, 4096);
-  check_range("input_height", input_height, 16, 4096);
-  check_that(centre.allFinite(), "centre", "must be finite");
-}
-
 bool cuda_available() { return torch::cuda::is_available(); }
 
 std::string resolve_device(const std::string& name) {
@@ -208,13 +170,12 @@ Model Model::create(const ModelConfig& config, const std::string& device, uint64
 Model Model::load(const fs::path& dir, const std::string& device, const std::string& precision) {
   fs::path json_path = dir / "model.json", weights = dir / "weights.pt";
   if (!fs::is_directory(dir)) fail(dir.string(), "model folder not found");
-  Json j = load_json_file(json_path);
-  if (!j.contains("model")) fail(json_path.string(), "no 'model' section (not a scr model folder?)");
-  ModelConfig config = ModelConfig::from_json(j["model"], json_path.string());
+  const ModelFile file = read_model_file(json_path);
+  const ModelConfig& config = file.config;
   Model m = create(config, device);
   if (precision == "model") {
     const bool bf16_here = m.impl_->device.is_cuda() || cpu_features().bf16();
-    m.set_precision(j.value("precision", std::string("fp32")) == "bf16" && bf16_here ? "bf16" : "fp32");
+    m.set_precision(file.precision == "bf16" && bf16_here ? "bf16" : "fp32");
   } else {
     m.set_precision(precision);
   }

@@ -13,21 +13,9 @@
 #include "core/cpu_features.h"
 #include "core/fs.h"
 #include "core/json_io.h"
+#include "net/model_config.h"
 
 namespace scr {
-
-struct ModelConfig {
-  double width = 1.0;       // channel multiplier (1 = the paper's Table 1)
-  bool batch_norm = false;  // BatchNorm after each layer (not in the paper)
-  int levels = 7;           // encoder-decoder levels; 7 = Table 1 (fewer: the deepest
-                            // ones left out, CoordNetImpl); absent in model.json: 7
-  int input_width = 640;    // the network runs at this resolution
-  int input_height = 480;
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // scene centre (mean training coordinate), metres
-  Json to_json() const;
-  static ModelConfig from_json(const Json& j, const std::string& where);
-  void check() const;
-};
 
 // "auto" -> "cuda" when a CUDA device is usable, else "cpu". Throws for an unknown name or missing CUDA.
 std::string resolve_device(const std::string& name);

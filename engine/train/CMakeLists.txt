@@ -1,7 +1,15 @@
 # engine/train: batching, the training loop, checkpoints, TrainingSession. training_parts.h (the run's parts)
 # and the .cpp files include torch; the public headers (train_options.h, training_session.h, checkpoint_set.h)
 # do not.
-scr_add_module(train
-  SOURCES checkpoint_set.cpp train_options.cpp trainer.cpp training_parts.cpp
-  DEPS scr::net scr::reloc scr::augment scr::data scr::core
-  PRIVATE_DEPS ${TORCH_LIBRARIES} ZLIB::ZLIB)
+# scr::train_config: the torch-free part (TrainOptions, checkpoint sets, train_state.json), built without
+# LibTorch too (the tests and tests/fuzz reach it there).
+scr_add_module(train_config
+  SOURCES checkpoint_set.cpp train_options.cpp
+  DEPS scr::augment scr::core
+  PRIVATE_DEPS ZLIB::ZLIB)
+if(SCR_WITH_TORCH)
+  scr_add_module(train
+    SOURCES trainer.cpp training_parts.cpp
+    DEPS scr::train_config scr::net scr::reloc scr::augment scr::data scr::core
+    PRIVATE_DEPS ${TORCH_LIBRARIES})
+endif()

@@ -103,6 +103,32 @@ CheckpointManifest CheckpointManifest::from_json(const Json& json, const std::st
   return m;
 }
 
+TrainState TrainState::from_json(const Json& state, const std::string& where) {
+  if (!state.is_object()) fail(where, "not a JSON object (a damaged train state)");
+  TrainState t;
+  t.options = state.value("options", Json::object());
+  const Json saved_step = state.value("step", Json(0));
+  if (!saved_step.is_number_integer() || saved_step.get<int64_t>() < 0)
+    fail(where, "step " + saved_step.dump() + " is not a non-negative integer (a damaged train state)");
+  t.step = saved_step.get<int64_t>();
+  t.total_steps = state.value("total_steps", Json());
+  if (t.total_steps.is_number_integer() && t.step > t.total_steps.get<int64_t>())
+    fail(where, "step " + std::to_string(t.step) + " is past its run's " + t.total_steps.dump() +
+                    " steps (a damaged train state)");
+  return t;
+}
+
+void TrainState::check_options(const Json& current, const std::string& where) const {
+  for (const char* k : {"width", "batch_norm", "levels", "input_width", "input_height", "batch_size"}) {
+    const Json now = current.is_object() && current.contains(k) ? current[k] : Json();
+    if (options.contains(k) && options[k] != now)
+      fail(where, std::string("checkpoint was made with ") + k + " = " + options[k].dump() + ", the options say " +
+                      now.dump() + " (mismatched checkpoint)");
+  }
+}
+
+TrainState read_train_state(const fs::path& path) { return TrainState::from_json(load_json_file(path), path.string()); }
+
 CheckpointFileRecord describe_checkpoint_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path.string(), std::string("cannot open for reading (") + std::strerror(errno) + ")");

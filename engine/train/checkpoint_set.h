@@ -39,6 +39,23 @@ struct CheckpointManifest {
   static CheckpointManifest from_json(const Json& json, const std::string& where);
 };
 
+// train_state.json of a checkpoint set: the steps done, the run's length and the options it was made with.
+struct TrainState {
+  int64_t step = 0;               // "step": a non-negative integer; absent: 0
+  Json total_steps;               // "total_steps": the run's length; checked against step where it is an integer
+  Json options = Json::object();  // "options": TrainOptions::to_json() of the run that wrote it
+  // Errors name `where` (the file): not an object, a step that is not a non-negative integer or is past
+  // total_steps.
+  static TrainState from_json(const Json& json, const std::string& where);
+  // The options that fix the network and the batch (width, batch_norm, levels, input size, batch_size) in
+  // `options` (this run's TrainOptions::to_json()) are the checkpoint's where it records them; throws naming
+  // the first that differs.
+  void check_options(const Json& options, const std::string& where) const;
+};
+
+// <path> (a set's train_state.json) read and parsed: TrainState::from_json(load_json_file(path)).
+TrainState read_train_state(const fs::path& path);
+
 // A file's size and CRC-32 as the manifest records them (the file is read through, in chunks).
 CheckpointFileRecord describe_checkpoint_file(const fs::path& path);
 

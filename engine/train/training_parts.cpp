@@ -111,22 +111,9 @@ RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames
               kCheckpointManifest + "): its files cannot be verified as one set");
     }
     const fs::path checkpoint = set_dir / "checkpoint.pt", state_file = set_dir / "train_state.json";
-    const Json state = load_json_file(state_file);
-    if (!state.is_object()) fail(state_file.string(), "not a JSON object (a damaged train state)");
-    const Json saved = state.value("options", Json::object());
-    for (const char* k : {"width", "batch_norm", "levels", "input_width", "input_height", "batch_size"}) {
-      if (saved.contains(k) && saved[k] != options_json[k])
-        fail(state_file.string(), std::string("checkpoint was made with ") + k + " = " + saved[k].dump() +
-                                      ", the options say " + options_json[k].dump() + " (mismatched checkpoint)");
-    }
-    const Json saved_step = state.value("step", Json(0));
-    if (!saved_step.is_number_integer() || saved_step.get<int64_t>() < 0)
-      fail(state_file.string(), "step " + saved_step.dump() + " is not a non-negative integer (a damaged train state)");
-    start.step = saved_step.get<int64_t>();
-    const Json saved_total = state.value("total_steps", Json());
-    if (saved_total.is_number_integer() && start.step > saved_total.get<int64_t>())
-      fail(state_file.string(), "step " + std::to_string(start.step) + " is past its run's " + saved_total.dump() +
-                                    " steps (a damaged train state)");
+    const TrainState state = read_train_state(state_file);
+    state.check_options(options_json, state_file.string());
+    start.step = state.step;
     start.model = Model::load(set_dir, o.device);
     make_adam();
     try {
@@ -144,8 +131,7 @@ RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames
     message("resumed from " + (manifest ? set_dir : checkpoint).string() + " at step " + std::to_string(start.step));
     if (!request.init_model.empty()) message("init model " + request.init_model.string() + " ignored: resuming");
     // Where the weights started, kept across --resume.
-    if (fs::exists(set_dir / "model.json"))
-      start.init_record = load_json_file(set_dir / "model.json").value("init_model", std::string());
+    if (fs::exists(set_dir / "model.json")) start.init_record = read_model_file(set_dir / "model.json").init_model;
     return start;
   }
   if (request.resume) message("no checkpoint in " + out.string() + ": starting a new run");

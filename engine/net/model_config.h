@@ -1,0 +1,40 @@
+// The network's architecture and scene centre as plain data, and the plain fields of a model folder's
+// model.json: what Model::load and the training read before any weights. Torch-free (target scr::net_config,
+// built without LibTorch too), so that the tests and the fuzz targets reach model.json's reading without it.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "core/fs.h"
+#include "core/json_io.h"
+
+namespace scr {
+
+struct ModelConfig {
+  double width = 1.0;       // channel multiplier (1 = the paper's Table 1)
+  bool batch_norm = false;  // BatchNorm after each layer (not in the paper)
+  int levels = 7;           // encoder-decoder levels; 7 = Table 1 (fewer: the deepest
+                            // ones left out, CoordNetImpl); absent in model.json: 7
+  int input_width = 640;    // the network runs at this resolution
+  int input_height = 480;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // scene centre (mean training coordinate), metres
+  Json to_json() const;
+  static ModelConfig from_json(const Json& j, const std::string& where);
+  void check() const;
+};
+
+// model.json's plain data (Model::save writes it; the weights are weights.pt's).
+struct ModelFile {
+  ModelConfig config;              // "model"
+  std::string precision = "fp32";  // "precision": the arithmetic the model was saved in; absent: "fp32"
+  std::string init_model;          // "init_model": the folder a training's weights started from; "" when none
+  // Errors name `where` (the file): no "model" section, a bad field.
+  static ModelFile from_json(const Json& j, const std::string& where);
+};
+
+// <path> (a model folder's model.json) read and parsed: ModelFile::from_json(load_json_file(path)).
+ModelFile read_model_file(const fs::path& path);
+
+}  // namespace scr
