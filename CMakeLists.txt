@@ -6,6 +6,7 @@ project(scr-studio VERSION 0.1.0 LANGUAGES C CXX)
 option(SCR_BUILD_GUI "Build ui/ and scr-studio (GLFW + Dear ImGui + OpenGL 3.3)" ON)
 option(SCR_BUILD_TESTS "Build the GoogleTest suites (ctest)" ON)
 option(SCR_WITH_TORCH "Build the LibTorch modules (engine/net, engine/train) and the commands that use them" ON)
+option(SCR_BUILD_FUZZ "Build the readers' libFuzzer targets (tests/fuzz; clang, without LibTorch and the GUI; scripts/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -22,6 +23,7 @@ if(SCR_CCACHE)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(ScrFuzz)  # first: with SCR_BUILD_FUZZ its flags instrument every target made after it
 include(ScrDependencies)
 include(ScrModule)
 
@@ -33,4 +35,6 @@ endif()
 if(SCR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(SCR_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -29,7 +29,14 @@ find_path(STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
 find_library(STB_LIBRARY stb REQUIRED)
 add_library(scr_stb INTERFACE)
 target_include_directories(scr_stb SYSTEM INTERFACE ${STB_INCLUDE_DIR})
-target_link_libraries(scr_stb INTERFACE ${STB_LIBRARY})
+if(SCR_BUILD_FUZZ)
+  # The fuzz build compiles stb_image's implementation from the same header, instrumented (tests/fuzz).
+  add_library(scr_stb_image STATIC ${PROJECT_SOURCE_DIR}/tests/fuzz/stb_image_impl.c)
+  target_include_directories(scr_stb_image SYSTEM PUBLIC ${STB_INCLUDE_DIR})
+  target_link_libraries(scr_stb INTERFACE scr_stb_image)
+else()
+  target_link_libraries(scr_stb INTERFACE ${STB_LIBRARY})
+endif()
 
 # OpenCV as one interface target with only the components the engine may use.
 add_library(scr_opencv INTERFACE)
