@@ -3,6 +3,7 @@
 #include <stb_image.h>
 #include <zlib.h>
 
+#include <cctype>
 #include <cstring>
 #include <memory>
 
@@ -25,6 +26,87 @@ void check_size(size_t size, const std::string& name) {
   if (size > static_cast<size_t>(INT32_MAX)) fail(name, "file is too large");
 }
 
+bool is_png(const uint8_t* data, size_t size) {
+  static const uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  return size >= 8 && std::memcmp(data, kSignature, 8) == 0;
+}
+
+bool is_jpeg(const uint8_t* data, size_t size) { return size >= 2 && data[0] == 0xFF && data[1] == 0xD8; }
+
+// stb_image decodes GIF, BMP, PSD, TGA, HDR, PIC and PNM too; a colour image here is PNG or JPEG, told by
+// the signature before stb sees the bytes (so none of its other decoders is reachable).
+void check_signature(const uint8_t* data, size_t size, bool jpeg_too, const std::string& name) {
+  if (is_png(data, size) || (jpeg_too && is_jpeg(data, size))) return;
+  fail(name, jpeg_too ? "not a PNG or JPEG file (no PNG signature, no JPEG start marker)"
+                      : "not a PNG file (no PNG signature)");
+}
+
+// stb_image allocates a PNG chunk's length as its header says before it reads the chunk (a 294-byte file
+// whose IDAT claims 1.2 GB took 1.2 GB and 3 s; fuzzing found it): every chunk up to IEND must lie inside the
+// file, checked here first.
+void check_png_chunks(const uint8_t* d, size_t n, const std::string& name) {
+  size_t p = 8;  // after the signature
+  while (p < n) {
+    if (n - p < 12) fail(name, "truncated PNG: a chunk header is cut at byte " + std::to_string(p));
+    const uint32_t length = uint32_t{d[p]} << 24 | uint32_t{d[p + 1]} << 16 | uint32_t{d[p + 2]} << 8 | d[p + 3];
+    const std::string type(reinterpret_cast<const char*>(d + p + 4), 4);
+    if (length > n - p - 12) {
+      std::string shown;
+      for (char c : type) shown += std::isalpha(static_cast<unsigned char>(c)) ? c : '?';
+      fail(name, "truncated PNG: chunk '" + shown + "' of " + std::to_string(length) +
+                     " bytes runs past the end of "
+                     "the file (" +
+                     std::to_string(n) + " bytes)");
+    }
+    if (type == "IEND") return;
+    p += 12 + length;
+  }
+}
+
+// stb_image 2.27 (Debian bookworm's) writes past its Huffman tables when a JPEG's DHT segment lists more than
+// 256 codes in one table (fuzzing found it; stb 2.28 checks it). The marker segments are walked here as stb
+// reads them, so that such a table is refused before stb builds it.
+void check_jpeg_huffman_tables(const uint8_t* d, size_t n, const std::string& name) {
+  auto byte = [&](size_t i) -> unsigned { return i < n ? d[i] : 0u; };  // stb reads 0 past the end
+  size_t p = 2;                                                         // after the start marker FF D8
+  while (p + 1 < n) {
+    if (d[p] != 0xFF || d[p + 1] == 0xFF || d[p + 1] == 0x00 || d[p + 1] == 0x01 ||
+        (d[p + 1] >= 0xD0 && d[p + 1] <= 0xD8)) {
+      ++p;  // entropy-coded data, fill bytes, stuffing, restart markers: no segment
+      continue;
+    }
+    const unsigned marker = d[p + 1];
+    if (marker == 0xD9) return;  // end of image
+    const size_t length = byte(p + 2) << 8 | byte(p + 3);
+    if (marker == 0xC4) {
+      // As stbi__process_marker: tables one after another while the segment's length lasts.
+      long left = static_cast<long>(length) - 2;
+      size_t q = p + 4;
+      while (left > 0) {
+        unsigned codes = 0;
+        for (size_t i = 1; i <= 16; ++i) codes += byte(q + i);
+        if (codes > 256)
+          fail(name, "corrupt JPEG: a Huffman table (DHT) of " + std::to_string(codes) + " codes (at most 256)");
+        q += 17 + codes;
+        left -= 17 + static_cast<long>(codes);
+      }
+      if (left != 0) return;  // stb refuses the segment here
+    }
+    p += 2 + length;
+  }
+}
+
+// The header's size within kMaxImageSide (stb_image parses the header only).
+void check_dimensions(const uint8_t* data, size_t size, const std::string& name) {
+  int w = 0, h = 0, n = 0;
+  if (!stbi_info_from_memory(data, static_cast<int>(size), &w, &h, &n))
+    fail(name, "cannot decode image (" + stb_reason() + "); truncated or corrupt?");
+  if (w > kMaxImageSide || h > kMaxImageSide || int64_t{w} * h > kMaxImagePixels)
+    fail(name, "image of " + std::to_string(w) + " x " + std::to_string(h) + " pixels: larger than " +
+                   std::to_string(kMaxImageSide) + " pixels a side or " + std::to_string(kMaxImagePixels) +
+                   " pixels (corrupt?)");
+}
+
 void put_u32(std::vector<uint8_t>& out, uint32_t v) {
   out.push_back(static_cast<uint8_t>(v >> 24));
   out.push_back(static_cast<uint8_t>(v >> 16));
@@ -45,6 +127,10 @@ void put_chunk(std::vector<uint8_t>& out, const char type[4], const uint8_t* dat
 
 cv::Mat decode_color_image(const uint8_t* data, size_t size, const std::string& name) {
   check_size(size, name);
+  check_signature(data, size, /*jpeg_too=*/true, name);
+  if (is_png(data, size)) check_png_chunks(data, size, name);
+  if (is_jpeg(data, size)) check_jpeg_huffman_tables(data, size, name);
+  check_dimensions(data, size, name);
   int w = 0, h = 0, n = 0;
   std::unique_ptr<uint8_t, StbFree> pixels(stbi_load_from_memory(data, static_cast<int>(size), &w, &h, &n, 3));
   if (!pixels) fail(name, "cannot decode image (" + stb_reason() + "); truncated or not a PNG/JPEG?");
@@ -55,6 +141,9 @@ cv::Mat decode_color_image(const uint8_t* data, size_t size, const std::string& 
 
 cv::Mat decode_depth_image(const uint8_t* data, size_t size, const std::string& name) {
   check_size(size, name);
+  check_signature(data, size, /*jpeg_too=*/false, name);
+  check_png_chunks(data, size, name);
+  check_dimensions(data, size, name);
   int sz = static_cast<int>(size);
   if (!stbi_is_16_bit_from_memory(data, sz)) {
     int w = 0, h = 0, n = 0;

@@ -9,9 +9,16 @@
 
 namespace scr {
 
+// Images wider or taller than kMaxImageSide or of more than kMaxImagePixels pixels (8192 x 8192) are refused
+// from their header, before decoding: a file of a hundred bytes may claim 33554440 x 6 pixels, for which the
+// decoder would allocate 600 MB. The scene config's image sizes have the same bound a side.
+constexpr int kMaxImageSide = 16384;
+constexpr int64_t kMaxImagePixels = int64_t{1} << 26;
+
 // Decodes a colour image (PNG or JPEG; grey or RGBA are converted) to CV_8UC3 RGB.
 cv::Mat read_color_image(const fs::path& path);
-// Decodes a 16-bit single-channel PNG to CV_16UC1; an 8-bit or multi-channel file is an error.
+// Decodes a 16-bit single-channel PNG to CV_16UC1; an 8-bit or multi-channel file is an error. Files in other
+// formats than these are refused by their signature (the decoder, stb_image, knows more).
 cv::Mat read_depth_image(const fs::path& path);
 // In-memory variants; `name` is used in error messages.
 cv::Mat decode_color_image(const uint8_t* data, size_t size, const std::string& name);
