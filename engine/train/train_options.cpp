@@ -5,7 +5,7 @@
 #include "core/error.h"
 #include "core/option_fields.h"
 #include "core/options.h"
-#include "net/model.h"
+#include "net/model_config.h"
 
 namespace scr {
 
