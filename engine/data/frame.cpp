@@ -32,12 +32,12 @@ int frame_number(const std::string& digits, const std::string& text) {
 
 FrameId FrameId::parse(const std::string& text) {
   std::smatch m;
-  static const std::regex kFull(R"(^(seq-\d+)/frame-(\d+)(\..*)?$)");
+  static const std::regex kFull(R"(^([^/]+)/frame-(\d+)(\..*)?$)");
   static const std::regex kShort(R"(^(\d+)/(\d+)$)");
   if (std::regex_match(text, m, kFull)) return {m[1], frame_number(m[2], text)};
   if (std::regex_match(text, m, kShort))
     return {sequence_folder_name(frame_number(m[1], text)), frame_number(m[2], text)};
-  throw Error("frame '" + text + "': expected seq-XX/frame-NNNNNN");
+  throw Error("frame '" + text + "': expected SEQUENCE/frame-NNNNNN (e.g. seq-01/frame-000150)");
 }
 
 }  // namespace scr

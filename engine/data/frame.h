@@ -10,14 +10,16 @@
 
 namespace scr {
 
-// "seq-01/frame-000150": the sequence folder and the frame number as in the file names.
+// "seq-01/frame-000150": the sequence folder and the frame number as in the file names (7-Scenes; 12-Scenes'
+// frames are "data/frame-000012"; TUM RGB-D's are numbered in time order as "rgb/frame-000012").
 struct FrameId {
   std::string sequence;
   int number = 0;
 
   std::string name() const;  // "seq-01/frame-000150"
   std::string stem() const;  // "frame-000150"
-  // Parses "seq-01/frame-000150" (also "seq-01/frame-000150.color.png" and a bare sequence number "1/150").
+  // Parses "SEQUENCE/frame-000150" (also "seq-01/frame-000150.color.png" and a bare sequence number "1/150",
+  // meaning seq-01/frame-000150).
   static FrameId parse(const std::string& text);
   bool operator==(const FrameId& o) const { return sequence == o.sequence && number == o.number; }
   bool operator<(const FrameId& o) const { return sequence != o.sequence ? sequence < o.sequence : number < o.number; }

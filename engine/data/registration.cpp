@@ -12,6 +12,11 @@ Rigid3 color_world_from_cam(const Rigid3& world_from_file_cam, const SceneConfig
   return world_from_file_cam * config.color_from_depth.inverse();
 }
 
+Rigid3 file_world_from_cam(const Rigid3& world_from_color, const SceneConfig& config) {
+  if (config.registration == Registration::kNone) return world_from_color;
+  return world_from_color * config.color_from_depth;
+}
+
 namespace {
 
 // The depth points projected into `camera`, rounded to the nearest pixel; where several land on one pixel

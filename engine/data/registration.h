@@ -10,8 +10,12 @@ namespace scr {
 // True for 7-Scenes' invalid depth values: 0 (no reading) and 65535 (saturated / no return).
 inline bool depth_is_valid(uint16_t d) { return d != 0 && d != 65535; }
 
-// The colour camera's world_from_cam, given the pose file's camera (the depth camera in kCalibrated).
+// The colour camera's world_from_cam, given the pose file's camera (the depth camera in kCalibrated):
+// world_from_depth * inverse(color_from_depth); in kNone the same pose.
 Rigid3 color_world_from_cam(const Rigid3& world_from_file_cam, const SceneConfig& config);
+// The other way, for a pose given for the colour camera (a pseudo ground truth, TUM's groundtruth.txt): the pose
+// file camera's world_from_cam, world_from_color * color_from_depth in kCalibrated; in kNone the same pose.
+Rigid3 file_world_from_cam(const Rigid3& world_from_color, const SceneConfig& config);
 
 struct CoordinateImage {
   cv::Mat coords;  // CV_32FC3 p_world, NaN where invalid

@@ -41,6 +41,8 @@ const std::vector<OptionField<SceneConfig>>& scene_config_fields() {
       text_field<SceneConfig>("color_extension", "", "", &SceneConfig::color_extension,
                               ".color.png, .color.jpg or empty"),
       text_field<SceneConfig>("description", "", "", &SceneConfig::description, "free text"),
+      int_field<SceneConfig>("test_every", "", "", 2, 1000000, &SceneConfig::test_every,
+                             "TUM RGB-D layout: every Nth frame (in time order) is a test frame"),
   };
   return fields;
 }
@@ -92,6 +94,8 @@ void SceneConfig::check() const {
   check_that(color_extension.empty() || color_extension == ".color.png" || color_extension == ".color.jpg",
              "color_extension", "must be \".color.png\", \".color.jpg\" or empty (detect)");
   check_that(orthonormality_error(color_from_depth.rotation) < 1e-3, "color_from_depth", "rotation is not orthonormal");
+  check_range("test_every", test_every, 2, 1000000);
+  for (const std::string& p : poses) check_that(!p.empty(), "poses", "a pose file name is empty");
 }
 
 Json SceneConfig::to_json() const {
@@ -103,13 +107,32 @@ Json SceneConfig::to_json() const {
   j["depth_unit_m"] = depth_unit_m;
   j["color_extension"] = color_extension;
   j["description"] = description;
+  if (!poses.empty()) j["poses"] = poses;
+  if (test_every != SceneConfig().test_every) j["test_every"] = test_every;
   return j;
 }
 
-SceneConfig SceneConfig::from_json(const Json& j, const std::string& where) {
-  SceneConfig c;
+SceneConfig SceneConfig::from_json(const Json& j, const std::string& where, const SceneConfig& base) {
+  SceneConfig c = base;
   if (!j.is_object()) fail(where, "scene config must be a JSON object");
-  fields_merge_json(scene_config_fields(), j, c, where, {"registration", "color", "depth", "color_from_depth"});
+  fields_merge_json(scene_config_fields(), j, c, where,
+                    {"registration", "color", "depth", "color_from_depth", "poses"});
+  if (j.contains("poses") && !j["poses"].is_null()) {
+    // One file name or a list of them.
+    const Json& p = j["poses"];
+    const std::string bad = "poses must be a pose file name or a list of them, found " + p.dump();
+    c.poses.clear();
+    if (p.is_string()) {
+      c.poses.push_back(p.get<std::string>());
+    } else if (p.is_array()) {
+      for (const Json& e : p) {
+        if (!e.is_string()) fail(where, bad);
+        c.poses.push_back(e.get<std::string>());
+      }
+    } else {
+      fail(where, bad);
+    }
+  }
   if (j.contains("registration")) {
     if (!j["registration"].is_string())
       fail(where, "registration: " + j["registration"].dump() + " is not text ('calibrated' or 'none')");
@@ -156,7 +179,15 @@ SceneConfig SceneConfig::from_json(const Json& j, const std::string& where) {
   return c;
 }
 
-SceneConfig SceneConfig::load(const fs::path& path) { return from_json(load_json_file(path), path.string()); }
+SceneConfig SceneConfig::from_json(const Json& j, const std::string& where) {
+  return from_json(j, where, SceneConfig());
+}
+
+SceneConfig SceneConfig::load(const fs::path& path, const SceneConfig& base) {
+  return from_json(load_json_file(path), path.string(), base);
+}
+
+SceneConfig SceneConfig::load(const fs::path& path) { return load(path, SceneConfig()); }
 
 void SceneConfig::save(const fs::path& path) const { save_json_file(path, to_json()); }
 

@@ -1,10 +1,12 @@
-// How to read a scene: cameras, depth registration, depth units. 7-Scenes' values are the defaults; a scene
-// may carry `scr_scene.json` (the synthetic renderer writes one), or the user passes a config file from
-// elsewhere (datasets may be read-only). A frame may override the colour intrinsics with
+// How to read a scene: cameras, depth registration, depth units, which poses are the ground truth. 7-Scenes'
+// values are the defaults, another layout gives its own (scene_layout.h); a scene may carry `scr_scene.json`
+// (the synthetic renderer writes one), or the user passes a config file from elsewhere (datasets may be
+// read-only), merged over the layout's values. A frame may override the colour intrinsics with
 // `frame-NNNNNN.intrinsics.txt` ("fx fy cx cy", pixels at the colour image's resolution).
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/json_io.h"
 #include "geometry/camera.h"
@@ -47,11 +49,19 @@ struct SceneConfig {
   double depth_unit_m = 0.001;                                // metres per depth PNG unit (7-Scenes: millimetres)
   std::string color_extension;                                // ".color.png" or ".color.jpg"; empty = detect per scene
   std::string description;  // free text (the synthetic renderer records its preset and seed)
+  // Pose files that replace the dataset's poses as the ground truth (data/pose_list.h; SceneOptions::pose_files,
+  // `--poses`, overrides them): file names relative to the config file's folder. Empty: the dataset's own.
+  std::vector<std::string> poses;
+  int test_every = 10;  // TUM RGB-D layout (no split files): frames 0, N, 2N, ... in time order are the test split
 
   void check() const;  // throws scr::Error naming the bad field
+  // Every key; "poses" and "test_every" only where they differ from their defaults.
   Json to_json() const;
-  // Missing keys keep their defaults; `where` names the file in errors.
-  static SceneConfig from_json(const Json& json, const std::string& where);
+  // Keys over `base` (a layout's cameras, scene_layout.h; missing keys keep its values); `where` names the file in
+  // errors.
+  static SceneConfig from_json(const Json& json, const std::string& where, const SceneConfig& base);
+  static SceneConfig from_json(const Json& json, const std::string& where);  // over SceneConfig's defaults
+  static SceneConfig load(const fs::path& path, const SceneConfig& base);
   static SceneConfig load(const fs::path& path);
   void save(const fs::path& path) const;
 };

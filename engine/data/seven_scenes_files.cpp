@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "data/text_lines.h"
 
 namespace scr {
 namespace {
@@ -30,11 +31,6 @@ std::vector<Token> tokens(const std::string& text) {
   }
   if (!cur.empty()) out.push_back({cur, line});
   return out;
-}
-
-// A UTF-8 byte order mark (EF BB BF), which some Windows editors put at the start of a text file.
-std::string without_bom(const std::string& text) {
-  return text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? text.substr(3) : text;
 }
 
 std::string trim(const std::string& s) {

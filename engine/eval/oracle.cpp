@@ -94,6 +94,7 @@ OracleRun localize_oracle(const Scene& scene, const OracleOptions& options,
   options.check();
   OracleRun run;
   run.scene = scene.name();
+  run.ground_truth = scene.ground_truth();
   const std::vector<FrameId>& ids = scene.frames(Split::kTest);
   const int total = static_cast<int>(ids.size());
   const CoordinateSource source = options.source();
@@ -116,7 +117,7 @@ OracleRun localize_oracle(const Scene& scene, const OracleOptions& options,
     of.timings = r.timings;
     of.evaluation = evaluate_frame(id.name(), r.success, r.world_from_cam, frame->world_from_cam, r.inlier_count,
                                    r.timings.total_ms, options.thresholds);
-    of.estimate.image = id.sequence + "/" + scene.paths(id).color.filename().string();
+    of.estimate.image = scene.image_name(id);
     of.estimate.cam_from_world = r.cam_from_world;
     run.frames.push_back(std::move(of));
     if (progress) progress(i + 1, total);
@@ -137,6 +138,7 @@ void write_oracle_report(const fs::path& dir, const OracleRun& run, const Oracle
   j["scene"] = run.scene;
   j["summary"] = summary_to_json(run.summary);
   j["histograms"] = histograms_to_json(run.histograms);
+  j["ground_truth"] = run.ground_truth.to_json();
   j["oracle"] = {{"noise_px", options.noise_px},
                  {"noise_m", options.noise_m},
                  {"outlier_ratio", options.outlier_ratio},

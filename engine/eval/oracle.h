@@ -48,6 +48,7 @@ struct OracleFrame {
 
 struct OracleRun {
   std::string scene;
+  GroundTruth ground_truth;  // what the frames were scored against (the scene's)
   std::vector<OracleFrame> frames;
   PoseSummary summary;
   ErrorHistograms histograms;
@@ -70,8 +71,8 @@ OracleRun localize_oracle(const Scene& scene, const OracleOptions& options,
 // became outliers. Exposed for tests.
 int perturb_correspondences(std::vector<Correspondence>& correspondences, const OracleOptions& options, uint64_t seed);
 
-// Writes <dir>/frames.csv, summary.txt, summary.json (summary and histograms) and poses.txt (the pose file
-// in the pseudo-ground-truth format). Creates dir.
+// Writes <dir>/frames.csv, summary.txt, summary.json (summary, histograms, the ground truth scored against) and
+// poses.txt (the pose file in the pseudo-ground-truth format). Creates dir.
 void write_oracle_report(const fs::path& dir, const OracleRun& run, const OracleOptions& options);
 
 }  // namespace scr

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "data/pose_list.h"
 
 namespace scr {
 namespace {
@@ -20,18 +21,6 @@ std::string number(double x, const char* fmt) {
 Json finite_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 }  // namespace
-
-Eigen::Vector4d quaternion_wxyz(const Eigen::Matrix3d& rotation) {
-  Eigen::Quaterniond q(nearest_rotation(rotation));
-  q.normalize();
-  Eigen::Vector4d out(q.w(), q.x(), q.y(), q.z());
-  if (out[0] < 0) out = -out;
-  return out;
-}
-
-Eigen::Matrix3d rotation_from_quaternion_wxyz(const Eigen::Vector4d& q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-}
 
 std::string format_frames_csv(const std::vector<FrameEvaluation>& frames) {
   std::ostringstream os;
@@ -131,43 +120,8 @@ std::string format_pose_estimates(const std::vector<PoseEstimate>& estimates) {
 
 std::vector<PoseEstimate> parse_pose_estimates(const std::string& text, const std::string& name) {
   std::vector<PoseEstimate> out;
-  std::istringstream in(text);
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    size_t first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
-    PoseEstimate e;
-    size_t rest = first;
-    if (line[first] == '"') {  // a quoted name: '\"' and '\\' are escapes
-      bool closed = false;
-      for (rest = first + 1; rest < line.size(); ++rest) {
-        if (line[rest] == '\\' && rest + 1 < line.size()) {
-          e.image += line[++rest];
-        } else if (line[rest] == '"') {
-          closed = true;
-          ++rest;
-          break;
-        } else {
-          e.image += line[rest];
-        }
-      }
-      if (!closed) fail(name + ":" + std::to_string(line_no), "the image name's opening quote is not closed");
-    }
-    std::istringstream ls(line.substr(rest));
-    double v[7];
-    if (line[first] != '"') ls >> e.image;
-    for (double& x : v) ls >> x;
-    if (!ls) fail(name + ":" + std::to_string(line_no), "expected 'image qw qx qy qz tx ty tz'");
-    Eigen::Vector4d q(v[0], v[1], v[2], v[3]);
-    if (!(q.norm() > 1e-6) || !q.allFinite())
-      fail(name + ":" + std::to_string(line_no), "quaternion is zero or not finite");
-    e.cam_from_world.rotation = rotation_from_quaternion_wxyz(q);
-    e.cam_from_world.translation = {v[4], v[5], v[6]};
-    out.push_back(e);
-  }
+  for (PoseListEntry& e : parse_pose_list(text, name))
+    out.push_back(PoseEstimate{std::move(e.image), e.cam_from_world});
   return out;
 }
 

@@ -1,7 +1,8 @@
 // Report files of an evaluation: the per-frame CSV, the summary table (text and JSON, with the cumulative
 // histograms), and the estimated poses in the text format of the public 7-Scenes pseudo-ground-truth
 // evaluation (Brachmann et al., ICCV 2021): one line per image "name qw qx qy qz tx ty tz", where (q, t) is
-// cam_from_world (world-to-camera, COLMAP's convention: p_cam = R(q) p_world + t), qw >= 0.
+// cam_from_world (world-to-camera, COLMAP's convention: p_cam = R(q) p_world + t), qw >= 0. The quaternion
+// helpers are geometry/rigid.h's quaternion_wxyz and rotation_from_quaternion_wxyz.
 #pragma once
 
 #include <Eigen/Core>
@@ -26,10 +27,6 @@ Json summary_to_json(const PoseSummary& summary);  // non-finite numbers become 
 Json histograms_to_json(const ErrorHistograms& histograms);
 Json coordinate_accuracy_to_json(const CoordinateAccuracy& accuracy);
 
-// The unit quaternion (w, x, y, z) of a rotation (taken to the nearest rotation first), with w >= 0.
-Eigen::Vector4d quaternion_wxyz(const Eigen::Matrix3d& rotation);
-Eigen::Matrix3d rotation_from_quaternion_wxyz(const Eigen::Vector4d& q);  // q need not be normalised
-
 struct PoseEstimate {
   std::string image;      // e.g. "seq-02/frame-000190.color.png"
   Rigid3 cam_from_world;  // world-to-camera
@@ -40,8 +37,8 @@ struct PoseEstimate {
 // and '\' escaped by a backslash: "\"my photos/a.png\" qw ...", so every line parses back.
 std::string format_pose_estimate(const PoseEstimate& estimate);
 std::string format_pose_estimates(const std::vector<PoseEstimate>& estimates);  // one line each, LF
-// Parses that format (a quoted or a bare image name; extra columns after the 8th are ignored, '#' lines and
-// blank lines skipped). Throws scr::Error("<name>:<line>: ...") on a malformed line.
+// Parses that format (data/pose_list.h's parse_pose_list: a quoted or a bare image name; extra columns after the
+// 8th are ignored, '#' lines and blank lines skipped). Throws scr::Error("<name>:<line>: ...") on a malformed line.
 std::vector<PoseEstimate> parse_pose_estimates(const std::string& text, const std::string& name);
 void write_pose_estimates(const fs::path& path, const std::vector<PoseEstimate>& estimates);
 std::vector<PoseEstimate> read_pose_estimates(const fs::path& path);

@@ -82,6 +82,7 @@ void TrainingSession::run(Job& job) {
   so.width = o.input_width;
   so.height = o.input_height;
   Scene scene = Scene::open(request_.scene_dir, so);
+  message("ground truth: " + scene.ground_truth().label());
   const std::vector<Frame> frames = load_training_frames(scene, should_stop, message);
   if (frames.empty()) return;  // stopped while loading
   const int64_t total = o.total_steps(static_cast<int64_t>(frames.size()));
@@ -103,7 +104,8 @@ void TrainingSession::run(Job& job) {
           std::to_string(model.parameter_count() * 4 / (1024 * 1024)) + " MB), " + std::to_string(frames.size()) +
           " frames, " + std::to_string(total) + " steps");
 
-  Json extra = {{"train", o.to_json()}, {"scene", scene.dir().string()}};
+  Json extra = {
+      {"train", o.to_json()}, {"scene", scene.dir().string()}, {"ground_truth", scene.ground_truth().to_json()}};
   if (!start.init_record.empty()) extra["init_model"] = start.init_record;  // provenance, not an option
   Checkpointer checkpointer(out, extra, o.to_json(), total, start.checkpoint_set);
   // The set of the last checkpoint and its step: a stop right after a periodic checkpoint (or before the first
