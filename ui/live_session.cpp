@@ -27,8 +27,9 @@ cv::Mat small_copy(const cv::Mat& color) {
 
 }  // namespace
 
-std::vector<FrameId> LiveSession::sequence_frames(const fs::path& scene_dir, const std::string& sequence) {
-  Scene s = Scene::open(scene_dir);
+std::vector<FrameId> LiveSession::sequence_frames(const fs::path& scene_dir, const std::string& sequence,
+                                                  const SceneOptions& options) {
+  Scene s = Scene::open(scene_dir, options);
   std::vector<FrameId> out;
   for (const FrameId& id : s.frames(Split::kTest))
     if (id.sequence == sequence) out.push_back(id);
@@ -37,7 +38,7 @@ std::vector<FrameId> LiveSession::sequence_frames(const fs::path& scene_dir, con
 }
 
 LiveSession::LiveSession(LiveRequest request) : request_(std::move(request)) {
-  Scene s = Scene::open(request_.scene_dir);
+  Scene s = Scene::open(request_.scene_dir, request_.scene_options);
   const auto& test = s.frames(Split::kTest);
   for (size_t i = 0; i < test.size(); ++i)
     if (test[i].sequence == request_.sequence) {
@@ -81,7 +82,7 @@ void LiveSession::seek(int position) {
 
 void LiveSession::body(Job& job) {
   const LiveRequest& r = request_;
-  Scene native = Scene::open(r.scene_dir);
+  Scene native = Scene::open(r.scene_dir, r.scene_options);
   const OracleOptions oracle = oracle_options(r.source, r.solver, r.seed);
   if (r.source.oracle) oracle.check();
   const auto session_start = Clock::now();

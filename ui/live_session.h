@@ -27,6 +27,7 @@ namespace scr::ui {
 struct LiveRequest {
   std::shared_ptr<const Model> model;  // model source
   fs::path scene_dir;
+  SceneOptions scene_options;  // as the Studio opened the scene (its pose files)
   CoordinateSource source;
   SolverOptions solver;
   uint64_t seed = 1;
@@ -56,7 +57,8 @@ class LiveSession {
   LiveSession& operator=(const LiveSession&) = delete;
 
   // Lists the sequence's frames (throws scr::Error for an unknown sequence or a scene that cannot be opened).
-  static std::vector<FrameId> sequence_frames(const fs::path& scene_dir, const std::string& sequence);
+  static std::vector<FrameId> sequence_frames(const fs::path& scene_dir, const std::string& sequence,
+                                              const SceneOptions& options = {});
 
   void start();
   void pause();

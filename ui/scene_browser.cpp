@@ -51,8 +51,8 @@ SceneBrowserAction draw_scene_browser(const SceneBrowserView& view, SceneBrowser
 
   ImGui::TextUnformatted("Scene folder");
   ImGui::SetNextItemWidth(-70);
-  bool enter = ImGui::InputTextWithHint("##path", "/path/to/scene (7-Scenes layout)", st.path, sizeof st.path,
-                                        ImGuiInputTextFlags_EnterReturnsTrue);
+  bool enter = ImGui::InputTextWithHint("##path", "/path/to/scene (7-Scenes, 12-Scenes, TUM RGB-D)", st.path,
+                                        sizeof st.path, ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
   if (ImGui::Button("Open") || enter) action.open = std::string(st.path);
   if (view.recent && !view.recent->empty()) {
@@ -75,12 +75,13 @@ SceneBrowserAction draw_scene_browser(const SceneBrowserView& view, SceneBrowser
   if (s.path.empty()) {
     ImGui::TextWrapped(
         "No scene open. Type a folder above, or start with scr-studio --scene DIR "
-        "(a 7-Scenes scene or one made by `scr synth`).");
+        "(a 7-Scenes, 12-Scenes or TUM RGB-D scene, or one made by `scr synth`).");
     return action;
   }
   ImGui::Text("%s", s.name.c_str());
   ImGui::TextDisabled("%s", s.path.c_str());
-  ImGui::Text("registration %s", s.registration.c_str());
+  ImGui::Text("%s, registration %s", s.layout.c_str(), s.registration.c_str());
+  if (!s.pose_files.empty()) ImGui::TextWrapped("ground truth: %s", s.pose_files.c_str());
   ImGui::TextWrapped("camera %s", s.camera.c_str());
   ImGui::Text("train %d frames, test %d frames", s.train_frames, s.test_frames);
   if (!view.geometry_status.empty()) {

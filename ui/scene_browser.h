@@ -22,7 +22,9 @@ struct SceneSummary {
   std::string path;  // empty: no scene open
   std::string name;
   std::string registration;
-  std::string camera;  // "640x480 fx 525 ..."
+  std::string layout;      // "7-Scenes", "12-Scenes", "TUM RGB-D"
+  std::string pose_files;  // the ground truth's pose files (--poses), "" for the dataset's own poses
+  std::string camera;      // "640x480 fx 525 ..."
   std::vector<SequenceFrames> train, test;
   int train_frames = 0, test_frames = 0;
 };

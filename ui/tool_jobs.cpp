@@ -11,9 +11,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-Scene& open_cached(std::optional<Scene>& scene, const fs::path& dir, int width, int height) {
-  if (!scene || scene->dir() != dir || scene->options().width != width || scene->options().height != height) {
-    SceneOptions o;
+Scene& open_cached(std::optional<Scene>& scene, const fs::path& dir, const SceneOptions& options, int width,
+                   int height) {
+  if (!scene || scene->dir() != dir || scene->options().width != width || scene->options().height != height ||
+      scene->options().pose_files != options.pose_files) {
+    SceneOptions o = options;
     o.width = width;
     o.height = height;
     scene = Scene::open(dir, o);
@@ -36,7 +38,7 @@ RansacRun run_ransac_request(RansacScenes& scenes, const RansacRequest& r) {
   run.request_id = r.request_id;
   run.source_label = r.source.label();
   try {
-    Scene& native = open_cached(scenes.native, r.scene_dir, 0, 0);
+    Scene& native = open_cached(scenes.native, r.scene_dir, r.scene_options, 0, 0);
     run.index = index_in(native.frames(Split::kTest), r.id);
     if (run.index < 0) run.index = index_in(native.frames(Split::kTrain), r.id);
     if (run.index < 0) throw Error(r.id.name() + " is not a frame of this scene");
@@ -53,8 +55,8 @@ RansacRun run_ransac_request(RansacScenes& scenes, const RansacRequest& r) {
     } else {
       if (!r.model || r.model->empty()) throw Error("no model loaded (load one, or choose ground truth as the source)");
       // As evaluate_model: the colour at the network's input size, the solver on the full-resolution camera.
-      Scene& in =
-          open_cached(scenes.at_input, r.scene_dir, r.model->config().input_width, r.model->config().input_height);
+      Scene& in = open_cached(scenes.at_input, r.scene_dir, r.scene_options, r.model->config().input_width,
+                              r.model->config().input_height);
       Frame f = in.load(r.id);
       run.world_from_cam_gt = f.world_from_cam;
       run.color = read_color_image(native.paths(r.id).color);
@@ -79,7 +81,7 @@ InspectorRun run_evaluation(const EvaluationRequest& r, const std::function<bool
     return out;
   }
   try {
-    Scene scene = Scene::open(r.scene_dir);
+    Scene scene = Scene::open(r.scene_dir, r.scene_options);
     out.scene_name = scene.name();
     const std::vector<FrameId>& test = scene.frames(Split::kTest);
     auto progress = [&](int done, int total) {

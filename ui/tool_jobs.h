@@ -19,6 +19,7 @@ namespace scr::ui {
 struct RansacRequest {
   std::shared_ptr<const Model> model;  // the model source's network (unused for the oracle)
   fs::path scene_dir;
+  SceneOptions scene_options;  // as the Studio opened the scene (its pose files); resolution replaced
   FrameId id;
   CoordinateSource source;
   SolverOptions solver;  // K, tau, R, P, Q (trace is switched on)
@@ -43,6 +44,7 @@ struct JobProgress {
 struct EvaluationRequest {
   std::shared_ptr<const Model> model;
   fs::path scene_dir;
+  SceneOptions scene_options;  // as the Studio opened the scene (its pose files)
   CoordinateSource source;
   SolverOptions solver;
   uint64_t seed = 1;

@@ -12,6 +12,11 @@ void add_scene_options(Args& args, bool with_resolution) {
           "scene config JSON (cameras, registration); default <scene>/scr_scene.json if present, else 7-Scenes values")
       .option("registration", "MODE",
               "depth registration: calibrated (7-Scenes default) or none (registered depth); overrides the config")
+      .repeatable("poses", "FILE",
+                  "ground-truth poses from a pose file ('image qw qx qy qz tx ty tz [f]', world-to-camera, the colour "
+                  "camera: the pseudo ground truth's dslam/sfm files) instead of the dataset's, for training and "
+                  "evaluation; f replaces the focal length; frames it does not name are left out; repeat for a "
+                  "training and a test file; overrides the config's \"poses\"")
       .option("cache", "DIR", "cache directory for scene coordinates", default_cache_dir().string())
       .flag("no-cache", "do not read or write the scene-coordinate cache")
       .flag("skip-bad-frames", "warn about a bad frame (or a missing sequence) and go on instead of failing");
@@ -27,6 +32,7 @@ SceneOptions scene_options_from(const Args& args) {
   o.cache_dir = args.get("cache");
   o.use_cache = !args.has("no-cache");
   o.skip_bad_frames = args.has("skip-bad-frames");
+  for (const std::string& p : args.get_all("poses")) o.pose_files.push_back(p);
   if (!args.get("resolution").empty()) std::tie(o.width, o.height) = args.get_size("resolution");
   return o;
 }

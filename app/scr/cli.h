@@ -11,8 +11,8 @@
 
 namespace scr::cli {
 
-// The options every command that reads a scene shares: --config, --registration, --resolution, --cache,
-// --no-cache, --skip-bad-frames.
+// The options every command that reads a scene shares: --scene-config, --registration, --poses, --resolution,
+// --cache, --no-cache, --skip-bad-frames.
 void add_scene_options(Args& args, bool with_resolution = true);
 SceneOptions scene_options_from(const Args& args);
 

@@ -84,8 +84,11 @@ struct BoundingBox {
 };
 
 int cmd_scene_info(int argc, char** argv) {
-  Args args("scene info", "Summarise a scene: frames per split, intrinsics, registration, valid depth, bounding box.");
-  args.positional("DIR", "scene folder (7-Scenes layout)");
+  Args args(
+      "scene info",
+      "Summarise a scene: layout, ground truth, frames per split, intrinsics, registration, valid depth, bounding "
+      "box.");
+  args.positional("DIR", "scene folder (7-Scenes, 12-Scenes or TUM RGB-D layout)");
   add_scene_options(args, false);
   args.option("sample", "N", "frames per split to read for the depth and bounding-box statistics (0 = all)", "40")
       .option("json", "FILE", "also write the summary as JSON");
@@ -98,9 +101,13 @@ int cmd_scene_info(int argc, char** argv) {
   const SceneConfig& c = scene.config();
   Json out;
   out["scene"] = scene.dir().string();
+  out["layout"] = scene.layout();
   out["registration"] = to_string(c.registration);
   out["config"] = c.to_json();
+  out["ground_truth"] = scene.ground_truth().to_json();
   std::printf("scene          %s\n", scene.dir().string().c_str());
+  std::printf("layout         %s\n", scene.layout().c_str());
+  std::printf("ground truth   %s\n", scene.ground_truth().label().c_str());
   if (!c.description.empty()) std::printf("description    %s\n", c.description.c_str());
   std::printf("registration   %s\n", to_string(c.registration).c_str());
   std::printf("colour camera  %dx%d  fx %.2f fy %.2f  cx %.2f cy %.2f\n", c.color.width, c.color.height, c.color.fx,

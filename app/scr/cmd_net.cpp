@@ -39,7 +39,7 @@ int cmd_train(int argc, char** argv) {
   TrainOptions cpu = TrainOptions::preset_options("cpu");
   Args args("train",
             "Train the full-frame Coordinate CNN for one scene (Adam, masked Euclidean loss, 2D + 3D augmentation).");
-  args.option("scene", "DIR", "scene folder (7-Scenes layout)")
+  args.option("scene", "DIR", "scene folder (7-Scenes, 12-Scenes or TUM RGB-D layout)")
       .option("out", "MODEL_DIR",
               "model folder: model.json, weights.pt, checkpoint.pt, train_state.json (the latest checkpoint set, "
               "checkpoint-STEP/, named by checkpoint.json), metrics.jsonl")
@@ -241,6 +241,7 @@ int cmd_eval(int argc, char** argv) {
       scene, model, eo, [&](int done, int) { bar.update(done); }, {}, dump);
   bar.finish();
   if (dump) std::printf("wrote %zu frames' coordinates to %s\n", run.frames.size(), dump_dir.c_str());
+  std::printf("ground truth: %s\n", scene.ground_truth().label().c_str());
   std::printf("%s", format_summary_table({run.summary}).c_str());
   std::printf("\nscene coordinates (Table 4), %lld pixels compared:", static_cast<long long>(run.coordinates.compared));
   for (size_t k = 0; k < run.coordinates.thresholds_m.size(); ++k)
@@ -283,13 +284,13 @@ int cmd_eval(int argc, char** argv) {
     Json j = summary_to_json(run.summary);
     j["coordinates"] = coordinate_accuracy_to_json(run.coordinates);
     j["median_coord_error_m"] = run.median_coord_error_m;
+    j["ground_truth"] = scene.ground_truth().to_json();
     save_json_file(out / "summary.json", j);
     std::vector<PoseEstimate> est;
     for (const auto& f : run.frames) {
       if (!f.pose.success) continue;
       const FrameId id = FrameId::parse(f.pose.frame);
-      const std::string image = id.sequence + "/" + scene.paths(id).color.filename().string();  // as the oracle's
-      est.push_back(PoseEstimate{image, f.pose.world_from_cam_est.inverse()});
+      est.push_back(PoseEstimate{scene.image_name(id), f.pose.world_from_cam_est.inverse()});  // as the oracle's
     }
     write_pose_estimates(out / "poses.txt", est);
     std::printf("wrote %s/{frames.csv,coordinates.csv,summary.txt,summary.json,poses.txt}\n", out.c_str());

@@ -54,6 +54,7 @@ int localize_oracle_mode(const Args& args) {
       "oracle: %s test split, coordinates at %dx%d, grid %dx%d, noise %g px / %g m, outliers %g (%s), seed %llu\n",
       scene.name().c_str(), cam.width, cam.height, o.grid.cols, o.grid.rows, o.noise_px, o.noise_m, o.outlier_ratio,
       o.outlier_mode.c_str(), static_cast<unsigned long long>(o.seed));
+  std::printf("ground truth: %s\n", run.ground_truth.label().c_str());
   for (const OracleFrame& f : run.frames)
     if (!f.evaluation.success)
       std::printf("  %s: %s\n", f.evaluation.frame.c_str(), f.reason.empty() ? to_string(f.status) : f.reason.c_str());
@@ -80,7 +81,7 @@ int cmd_localize(int argc, char** argv) {
               "model")
       .option("intrinsics", "FX,FY,CX,CY",
               "network mode: the images' colour intrinsics (default: --scene's camera, else 7-Scenes' 525,525,320,240)")
-      .option("scene", "DIR", "scene folder (7-Scenes layout); its test split is localised")
+      .option("scene", "DIR", "scene folder (7-Scenes, 12-Scenes or TUM RGB-D layout); its test split is localised")
       .option("noise-px", "S", "oracle: Gaussian noise (sigma) on the pixels, original image pixels", "0")
       .option("noise-m", "S", "oracle: Gaussian noise (sigma, per axis) on the scene points, metres", "0")
       .option("outliers", "F", "oracle: share of the sampled correspondences made gross outliers", "0")

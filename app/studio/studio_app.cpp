@@ -152,7 +152,12 @@ void StudioApp::open_scene(const std::string& dir_text) {
   try {
     if (dir.empty()) throw Error("no folder given");
     if (!fs::is_directory(dir)) throw Error(dir + ": no such folder");
-    Scene s = Scene::open(dir);
+    // --poses belongs to the --scene given on the command line; another scene opened later reads its own.
+    SceneOptions so;
+    std::error_code ec;
+    if (!ctx_.options.scene_dir.empty() && fs::equivalent(dir, ctx_.options.scene_dir, ec))
+      so.pose_files = ctx_.options.poses;
+    Scene s = Scene::open(dir, so);
     ctx_.scene.emplace(std::move(s));
   } catch (const std::exception& e) {
     // A bad path is a message in the app (the previous scene, if any, stays open).
@@ -167,6 +172,8 @@ void StudioApp::open_scene(const std::string& dir_text) {
   summary.path = scene.dir().string();
   summary.name = scene.name();
   summary.registration = to_string(scene.config().registration);
+  summary.layout = scene.layout();
+  if (!scene.ground_truth().pose_files.empty()) summary.pose_files = scene.ground_truth().label();
   summary.camera = summarise_camera(scene.full_camera());
   summary.train = group_by_sequence(scene.frames(Split::kTrain));
   summary.test = group_by_sequence(scene.frames(Split::kTest));
@@ -186,7 +193,7 @@ void StudioApp::open_scene(const std::string& dir_text) {
   renderer_.set_points(ui::PointSlot::kCloud, {}, {});
   ui::GeometryOptions go;
   go.point_budget = ctx_.options.point_budget;
-  geometry_worker_.request({scene.dir(), SceneOptions{}, go});
+  geometry_worker_.request({scene.dir(), scene.options(), go});
   thumbnails_.clear();
   view3d_.reset_requested = true;
   on_frame_selected();
@@ -197,7 +204,7 @@ void StudioApp::on_frame_selected() {
   if (!id || !ctx_.scene) return;
   if (ctx_.requested_frame && *ctx_.requested_frame == *id) return;
   ctx_.requested_frame = id;
-  frame_worker_.request({ctx_.scene->dir(), SceneOptions{}, *id});
+  frame_worker_.request({ctx_.scene->dir(), ctx_.scene->options(), *id});
   if (ctx_.model && !use_snapshot_prediction()) predict_browsed_frame();
   request_thumbnails();
 }
@@ -205,7 +212,7 @@ void StudioApp::on_frame_selected() {
 void StudioApp::predict_browsed_frame() {
   prediction_.requested.reset();
   if (!ctx_.model || !ctx_.scene || !ctx_.requested_frame) return;
-  predict_worker_.request({ctx_.model, ctx_.scene->dir(), SceneOptions{}, *ctx_.requested_frame, 1});
+  predict_worker_.request({ctx_.model, ctx_.scene->dir(), ctx_.scene->options(), *ctx_.requested_frame, 1});
   prediction_.requested = ctx_.requested_frame;
 }
 
@@ -483,6 +490,7 @@ Json StudioApp::state_json() const {
   j["tool"] = ui::tool_info(ctx_.active_tool).name;
   j["frame"] = ctx_.requested_frame ? ctx_.requested_frame->name() : "";
   j["source"] = ctx_.source.label();
+  if (ctx_.scene) j["ground_truth"] = ctx_.scene->ground_truth().to_json();
   for (const auto& t : tools_) t->write_state(j);
   return j;
 }

@@ -20,6 +20,7 @@ namespace scr::studio {
 struct StudioOptions {
   std::string scene_dir;                    // --scene
   std::string model_dir;                    // --model
+  std::vector<fs::path> poses;              // --poses FILE (repeatable): the --scene's ground truth (SceneOptions)
   ui::PanelChoice panel;                    // --panel: what the window shows (all | scene | images | 3d | a tool)
   bool screenshot = false;                  // a screenshot or bench run: no ini file, wait for everything
   bool train = false;                       // --train: start training at once

@@ -103,8 +103,23 @@ std::vector<StudioFlag> make_flags() {
   std::vector<StudioFlag> v;
   // What the Studio opens.
   v.push_back(text_flag(
-      "scene", "DIR", kGeneral, "open a scene (7-Scenes layout, or one made by `scr synth`)",
+      "scene", "DIR", kGeneral, "open a scene (7-Scenes, 12-Scenes or TUM RGB-D layout, or one made by `scr synth`)",
       +[](S& s) -> std::string& { return s.app.scene_dir; }));
+  {
+    StudioFlag f{
+        "poses", "FILE", kGeneral,
+        "the --scene's ground-truth poses from a pose file ('image qw qx qy qz tx ty tz [f]', world-to-camera, "
+        "the colour camera: the pseudo ground truth's dslam/sfm files) for every tool, as `scr eval --poses`; "
+        "repeat for a training and a test file",
+        true};
+    f.set = [](S& s, const std::string& x) { s.app.poses.push_back(x); };
+    f.get = [](const S& s) -> Json {
+      Json a = Json::array();
+      for (const fs::path& p : s.app.poses) a.push_back(p.string());
+      return a;
+    };
+    v.push_back(f);
+  }
   v.push_back(text_flag(
       "model", "MODEL_DIR", kGeneral, "load a model folder (model.json + weights.pt, from `scr train` or the Studio)",
       +[](S& s) -> std::string& { return s.app.model_dir; }));

@@ -15,6 +15,7 @@
 
 #include "common/test_support.h"
 #include "core/json_io.h"
+#include "data/scene.h"
 
 namespace scr {
 namespace {
@@ -181,6 +182,68 @@ TEST(cli, eval_and_localize_output_and_unwritable_dump) {
       capture(scr_command() + " localize --model '" + model.string() + "' '" + image.string() + "'", false);
   EXPECT_EQ(lrc, 0) << ltext;
   EXPECT_NE(ltext.find("\"" + image.string() + "\" "), std::string::npos) << ltext;
+}
+
+// Issue 19: `scr localize --oracle` and `scr eval` state the ground truth they scored against, on stdout and in
+// summary.json: the dataset's poses, or the --poses file (here the scene's own poses moved 1 m along x).
+TEST(cli, oracle_and_eval_state_the_ground_truth_they_scored_against) {
+  test::TempDir dir;
+  const fs::path scene = test::small_synthetic_scene("room", 160, 120, 4, 2);
+  const Scene s = Scene::open(scene, test::no_cache());
+  std::string moved;
+  for (Split split : {Split::kTrain, Split::kTest})
+    for (const FrameId& id : s.frames(split)) {
+      Rigid3 pose = s.load_world_from_cam(id);
+      pose.translation.x() += 1.0;
+      const Rigid3 cam_from_world = pose.inverse();
+      const Eigen::Vector4d q = quaternion_wxyz(cam_from_world.rotation);
+      const Eigen::Vector3d& t = cam_from_world.translation;
+      char line[256];
+      std::snprintf(line, sizeof line, "%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", s.image_name(id).c_str(), q[0], q[1],
+                    q[2], q[3], t[0], t[1], t[2]);
+      moved += line;
+    }
+  const fs::path poses = dir.path() / "moved.txt";
+  write_file_atomic(poses, moved);
+  const std::string at = " --scene '" + scene.string() + "'";
+  auto source = [&](const fs::path& out) {
+    return load_json_file(out / "summary.json").at("ground_truth").at("source").get<std::string>();
+  };
+  auto [orc, otext] =
+      capture(scr_command() + " localize --oracle --no-cache" + at + " --out '" + (dir.path() / "o1").string() + "'");
+  ASSERT_EQ(orc, 0) << otext;
+  EXPECT_NE(otext.find("ground truth: the dataset's pose files"), std::string::npos) << otext;
+  EXPECT_EQ(source(dir.path() / "o1"), "dataset");
+  std::tie(orc, otext) = capture(scr_command() + " localize --oracle --no-cache" + at + " --poses '" + poses.string() +
+                                 "' --out '" + (dir.path() / "o2").string() + "'");
+  ASSERT_EQ(orc, 0) << otext;
+  EXPECT_NE(otext.find("ground truth: pose file " + poses.string()), std::string::npos) << otext;
+  EXPECT_EQ(source(dir.path() / "o2"), "pose_files");
+  // A pose file that names no frame of the scene is an error naming it.
+  write_file_atomic(dir.path() / "other.txt", std::string("seq-09/frame-000001.color.png 1 0 0 0 0 0 0\n"));
+  std::tie(orc, otext) = capture(scr_command() + " localize --oracle --no-cache" + at + " --poses '" +
+                                 (dir.path() / "other.txt").string() + "'");
+  EXPECT_EQ(orc, 1) << otext;
+  EXPECT_NE(otext.find("other.txt: names none of the scene's frames"), std::string::npos) << otext;
+#ifndef SCR_TEST_TRAIN_COMMANDS
+  GTEST_SKIP() << "scr was built without LibTorch (SCR_WITH_TORCH=OFF): no scr train or eval";
+#endif
+  const fs::path model = dir.path() / "model";
+  auto [trc, ttext] =
+      capture(scr_command() + " train --preset cpu --steps 2 --no-cache" + at + " --out '" + model.string() + "'");
+  ASSERT_EQ(trc, 0) << ttext;
+  const std::string common = at + " --model '" + model.string() + "' --no-cache";
+  auto [erc, etext] = capture(scr_command() + " eval" + common + " --out '" + (dir.path() / "e1").string() + "'");
+  ASSERT_EQ(erc, 0) << etext;
+  EXPECT_NE(etext.find("ground truth: the dataset's pose files"), std::string::npos) << etext;
+  EXPECT_EQ(source(dir.path() / "e1"), "dataset");
+  std::tie(erc, etext) = capture(scr_command() + " eval" + common + " --poses '" + poses.string() + "' --out '" +
+                                 (dir.path() / "e2").string() + "'");
+  ASSERT_EQ(erc, 0) << etext;
+  EXPECT_NE(etext.find("ground truth: pose file " + poses.string()), std::string::npos) << etext;
+  const Json j = load_json_file(dir.path() / "e2" / "summary.json").at("ground_truth");
+  EXPECT_EQ(j.at("source"), "pose_files");
+  EXPECT_EQ(j.at("files").at(0), poses.string());
 }
 
 }  // namespace

@@ -313,6 +313,29 @@ TEST(studio, inspector_first_row_is_the_worst_frame_of_the_engines_evaluation) {
   EXPECT_GT(count_color(shot.image, {200, 40, 40}, 40, cv::Rect(0, 450, 700, 330)), 50);
 }
 
+// --poses (issue 19) is the scene's ground truth for every tool: a pose file that names all frames but the last
+// test frame leaves the inspector's evaluation one row short, and the state names the ground truth.
+TEST(studio, poses_flag_is_the_scenes_ground_truth_for_the_tools) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed";
+  test::TempDir tmp;
+  const fs::path dir = scene6(), poses = tmp.path() / "poses.txt";
+  const Scene s = Scene::open(dir);
+  std::vector<PoseEstimate> lines;
+  for (Split split : {Split::kTrain, Split::kTest})
+    for (const FrameId& id : s.frames(split))
+      if (!(split == Split::kTest && id == s.frames(Split::kTest).back()))
+        lines.push_back({s.image_name(id), s.load_world_from_cam(id).inverse()});
+  write_pose_estimates(poses, lines);
+  const Shot shot =
+      shoot(tmp, "poses",
+            "--scene " + dir.string() + " --poses " + poses.string() + " --panel inspector --oracle 3,0.6 --evaluate");
+  ASSERT_FALSE(shot.image.empty());
+  EXPECT_EQ(shot.state["ground_truth"]["source"], "pose_files") << shot.state;
+  EXPECT_EQ(shot.state["ground_truth"]["files"][0], poses.string());
+  EXPECT_EQ(shot.state["ground_truth"]["frames_left_out"], 1);
+  EXPECT_EQ(shot.state["inspector"]["rows"].size(), 5u);
+}
+
 TEST(studio, live_localisation_plays_the_sequence_with_the_engines_results) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run not installed";
   test::TempDir tmp;

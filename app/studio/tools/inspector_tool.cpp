@@ -135,6 +135,7 @@ class InspectorTool final : public StudioTool {
     ui::EvaluationRequest r;
     r.model = ctx_.model;
     r.scene_dir = ctx_.scene->dir();
+    r.scene_options = ctx_.scene->options();
     r.source = ctx_.source;
     r.solver = ctx_.solver;
     r.seed = ctx_.solver_seed;

@@ -183,6 +183,7 @@ class LiveTool final : public StudioTool {
       ui::LiveRequest r;
       r.model = ctx_.model;
       r.scene_dir = ctx_.scene->dir();
+      r.scene_options = ctx_.scene->options();
       r.source = ctx_.source;
       r.solver = ctx_.solver;
       r.seed = ctx_.solver_seed;

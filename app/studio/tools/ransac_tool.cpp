@@ -171,6 +171,7 @@ class RansacTool final : public StudioTool {
     ui::RansacRequest r;
     r.model = ctx_.model;
     r.scene_dir = ctx_.scene->dir();
+    r.scene_options = ctx_.scene->options();
     r.id = *ctx_.requested_frame;
     r.source = ctx_.source;
     r.solver = ctx_.solver;

@@ -110,6 +110,7 @@ void TrainingTool::start_training() {
   if (running()) return;
   TrainRequest req;
   req.scene_dir = ctx_.scene->dir();
+  req.scene = ctx_.scene->options();  // its pose files (--poses); the resolution is the training's
   req.options = ctx_.train_options;
   req.out_dir = state_.out_dir[0] ? fs::path(state_.out_dir) : default_model_dir(ctx_.summary.name);
   req.resume = state_.resume;
