@@ -14,7 +14,7 @@ add_library(scr_ui_vis STATIC image_vis.cpp scene_geometry.cpp orbit_camera.cpp 
   augment_lab.cpp ransac_trace.cpp inspector_table.cpp)
 add_library(scr::ui_vis ALIAS scr_ui_vis)
 target_include_directories(scr_ui_vis PUBLIC ${PROJECT_SOURCE_DIR}/ui ${PROJECT_SOURCE_DIR}/engine)
-target_link_libraries(scr_ui_vis PUBLIC scr::data scr::augment scr::solver scr::eval PRIVATE scr_warnings)
+target_link_libraries(scr_ui_vis PUBLIC scr::data scr::export scr::augment scr::solver scr::eval PRIVATE scr_warnings)
 
 if(NOT SCR_WITH_TORCH)
   # The Studio drives engine/train and engine/reloc, which need LibTorch.

@@ -5,7 +5,6 @@
 #include <numeric>
 
 #include "core/error.h"
-#include "core/rng.h"
 
 namespace scr::ui {
 
@@ -52,59 +51,28 @@ SceneGeometry build_scene_geometry(const fs::path& scene_dir, const SceneOptions
     }
     if (up_sum.norm() > 1e-9) g.up = up_sum.normalized().cast<float>();
 
-    const auto& all = scene.frames(Split::kTrain);
-    std::vector<FrameId> ids;
-    const size_t take = std::min<size_t>(all.size(), static_cast<size_t>(std::max(1, options.max_frames)));
-    for (size_t k = 0; k < take; ++k) ids.push_back(all[take > 1 ? k * (all.size() - 1) / (take - 1) : 0]);
-    g.frames_total = static_cast<int>(ids.size());
-    const int64_t per_frame =
-        ids.empty() ? 0
-                    : (options.point_budget + static_cast<int64_t>(ids.size()) - 1) / static_cast<int64_t>(ids.size());
-    g.xyz.reserve(static_cast<size_t>(options.point_budget) * 3);
-    g.rgb.reserve(static_cast<size_t>(options.point_budget) * 3);
-    size_t next_report = std::max<size_t>(1, ids.size() / 10);
-    std::vector<int> valid;
-    for (size_t k = 0; k < ids.size(); ++k) {
-      if (should_stop && should_stop()) return g;
-      std::optional<Frame> f = scene.load_or_skip(ids[k]);
-      if (!f) {
-        ++g.frames_skipped;
-        continue;
-      }
-      ++g.frames_used;
-      valid.clear();
-      const int w = f->coords.cols;
-      for (int v = 0; v < f->coords.rows; ++v) {
-        const uint8_t* m = f->mask.ptr<uint8_t>(v);
-        for (int u = 0; u < w; ++u)
-          if (m[u]) valid.push_back(v * w + u);
-      }
-      // A seeded partial Fisher-Yates shuffle picks `per_frame` of the valid pixels.
-      Rng rng(Rng::derive(options.seed, k));
-      const size_t want = std::min<size_t>(valid.size(), static_cast<size_t>(per_frame));
-      for (size_t i = 0; i < want; ++i) std::swap(valid[i], valid[i + rng.below(valid.size() - i)]);
-      for (size_t i = 0; i < want && g.point_count() < static_cast<size_t>(options.point_budget); ++i) {
-        int v = valid[i] / w, u = valid[i] % w;
-        const cv::Vec3f& p = f->coords.at<cv::Vec3f>(v, u);
-        const cv::Vec3b& c = f->color.at<cv::Vec3b>(v, u);
-        g.xyz.insert(g.xyz.end(), {p[0], p[1], p[2]});
-        g.rgb.insert(g.rgb.end(), {c[0], c[1], c[2]});
-      }
-      if (progress && (k + 1) % next_report == 0 && k + 1 < ids.size()) {
-        g.bounds = quantile_bounds(g.xyz);
-        progress(g);
-      }
-    }
+    // The cloud: the engine's scene_point_cloud (what `scr export cloud` writes for the same options).
+    SceneCloud cloud = scene_point_cloud(
+        scene, options.cloud,
+        [&](const SceneCloud& partial) {
+          if (!progress) return;
+          SceneGeometry p = g;  // the trajectories so far, with the partial cloud
+          p.xyz = partial.points.xyz;
+          p.rgb = partial.points.rgb;
+          p.frames_used = partial.frames_used;
+          p.frames_skipped = partial.frames_skipped;
+          p.frames_total = partial.frames_total;
+          p.bounds = quantile_bounds(p.xyz);
+          progress(p);
+        },
+        should_stop);
+    g.frames_used = cloud.frames_used;
+    g.frames_skipped = cloud.frames_skipped;
+    g.frames_total = cloud.frames_total;
+    g.xyz = std::move(cloud.points.xyz);
+    g.rgb = std::move(cloud.points.rgb);
+    if (!cloud.complete) return g;
     if (g.frames_used == 0) g.error = scene_dir.string() + ": no training frame could be read";
-    // Random order (seeded), so that any prefix is an even subsample: the renderer draws the cloud in chunks.
-    Rng order(Rng::derive(options.seed, 0x5C0DE));
-    for (size_t i = g.point_count(); i > 1; --i) {
-      size_t j = order.below(i);
-      for (int c = 0; c < 3; ++c) {
-        std::swap(g.xyz[3 * (i - 1) + c], g.xyz[3 * j + c]);
-        std::swap(g.rgb[3 * (i - 1) + c], g.rgb[3 * j + c]);
-      }
-    }
     g.bounds = quantile_bounds(g.xyz);
     g.complete = true;
   } catch (const std::exception& e) {

@@ -1,7 +1,8 @@
-// What the 3D view shows of a whole scene, as plain data made off the GUI thread: a point cloud from the
-// ground-truth scene coordinates of the training frames (subsampled to a point budget), the scene's bounding
-// box (it also scales the XYZ -> RGB coordinate images), the camera trajectories of both splits and an
-// estimate of the world's up direction.
+// What the 3D view shows of a whole scene, as plain data made off the GUI thread: the scene's point cloud
+// (the engine's scene_point_cloud, export/point_cloud.h: ground-truth scene coordinates of the training frames,
+// subsampled to a point budget; what `scr export cloud` writes), the scene's bounding box (it also scales the
+// XYZ -> RGB coordinate images), the camera trajectories of both splits and an estimate of the world's up
+// direction.
 #pragma once
 
 #include <cstdint>
@@ -12,14 +13,13 @@
 #include <Eigen/Core>
 
 #include "data/scene.h"
+#include "export/point_cloud.h"
 #include "image_vis.h"
 
 namespace scr::ui {
 
 struct GeometryOptions {
-  int64_t point_budget = 300000;  // points in the cloud at most (the bench uses 1,000,000)
-  int max_frames = 300;           // training frames read at most (evenly spaced)
-  uint64_t seed = 1;              // which pixels are taken
+  SceneCloudOptions cloud;  // the cloud's point budget (--points; the bench uses 1,000,000), frames, seed
 };
 
 struct Trajectory {

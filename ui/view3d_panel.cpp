@@ -14,7 +14,8 @@ bool color_edit(const char* label, std::array<float, 3>& c) {
 
 }  // namespace
 
-void draw_view3d_panel(View3DRenderer& renderer, View3DState& st, const View3DInfo& info) {
+View3DAction draw_view3d_panel(View3DRenderer& renderer, View3DState& st, const View3DInfo& info) {
+  View3DAction action;
   RenderSettings& s = st.settings;
   bool changed = false;
   changed |= ImGui::Checkbox("cloud", &s.show_cloud);
@@ -38,6 +39,21 @@ void draw_view3d_panel(View3DRenderer& renderer, View3DState& st, const View3DIn
   ImGui::SameLine();
   changed |= ImGui::Checkbox("tint frame points", &s.tint_ground_truth);
   s.tint_predicted = s.tint_ground_truth;
+  ImGui::SameLine();
+  if (ImGui::Button("export PLY")) ImGui::OpenPopup("export_ply");
+  if (ImGui::BeginPopup("export_ply")) {
+    ImGui::TextUnformatted(
+        "Binary PLY files (x y z float, red green blue uchar; world frame, metres) for MeshLab, Open3D, ...:\n"
+        "the scene's cloud as shown, and the frame's ground-truth and predicted points (every valid pixel).");
+    ImGui::SetNextItemWidth(420);
+    ImGui::InputText("folder", st.export_dir, sizeof st.export_dir);
+    if (!info.export_note.empty()) ImGui::TextWrapped("%s", info.export_note.c_str());
+    if (ImGui::Button("write")) {
+      action.export_dir = std::string(st.export_dir);
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
   const size_t drawn = renderer.complete() ? info.cloud_points : renderer.cloud_drawn();
   ImGui::TextDisabled(
       "%zu%s cloud points, %zu GT / %zu predicted frame points   %s   (drag orbit, right-drag pan, wheel zoom)", drawn,
@@ -84,6 +100,7 @@ void draw_view3d_panel(View3DRenderer& renderer, View3DState& st, const View3DIn
   if (renderer.has_image())  // OpenGL's rows run bottom-up: flip v.
     ImGui::GetWindowDrawList()->AddImage(renderer.imgui_texture(), p0, ImVec2(p0.x + w, p0.y + h), ImVec2(0, 1),
                                          ImVec2(1, 0));
+  return action;
 }
 
 }  // namespace scr::ui

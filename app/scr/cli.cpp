@@ -2,6 +2,7 @@
 
 #include <cctype>
 
+#include "core/error.h"
 #include "core/fs.h"
 
 namespace scr::cli {
@@ -29,6 +30,20 @@ SceneOptions scene_options_from(const Args& args) {
   o.skip_bad_frames = args.has("skip-bad-frames");
   if (!args.get("resolution").empty()) std::tie(o.width, o.height) = args.get_size("resolution");
   return o;
+}
+
+const char* const kPosesFormatHelp =
+    "with --out: the pose files, comma-separated: visloc (poses.txt, name qw qx qy qz tx ty tz, world-to-camera), "
+    "tum (tum/<sequence>.txt: timestamp tx ty tz qx qy qz qw, camera-to-world, time stamp = frame number; and "
+    "tum/<sequence>.gt.txt, the ground truth), colmap (colmap/cameras.txt, images.txt, points3D.txt: a COLMAP text "
+    "model); all = the three (docs/exports.md)";
+
+PoseFormats pose_formats_from(const Args& args) {
+  try {
+    return PoseFormats::parse(args.get("poses-format"));
+  } catch (const Error& e) {
+    throw UsageError(e.what());
+  }
 }
 
 // The solver's options shared by `eval` and `localize`: the fields of solver_fields() (the paper's K, tau, R,

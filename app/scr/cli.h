@@ -7,6 +7,7 @@
 
 #include "args.h"
 #include "data/scene.h"
+#include "export/pose_files.h"
 #include "solver/solver.h"
 
 namespace scr::cli {
@@ -20,8 +21,15 @@ SceneOptions scene_options_from(const Args& args);
 void add_solver_options(Args& args);
 SolverOptions solver_options_from(const Args& args);
 
+// --poses-format LIST (scr eval, scr localize): which pose files --out gets (eval/report.h write_pose_files).
+extern const char* const kPosesFormatHelp;
+PoseFormats pose_formats_from(const Args& args);  // a bad list is a UsageError
+
 // `scr localize --model MODEL_DIR IMAGE...` (cmd_net.cpp; only with LibTorch).
 int localize_with_model(const Args& args);
+// `scr export cloud --source predicted`: the scene coordinates --model (--device, --precision) predicts from
+// the frame's colour image, at the network's size (cmd_net.cpp; only with LibTorch).
+cv::Mat predict_frame_coords(const Args& args, const Frame& frame);
 
 // Command registry: each cmd_*.cpp registers its commands with a static Command object.
 using CommandFn = int (*)(int argc, char** argv);

@@ -188,6 +188,7 @@ int cmd_eval(int argc, char** argv) {
       .option(
           "report", "DIR",
           "also write the cumulative error histograms (Figure 3) and the coordinate error histogram (Figure 4) as PNG")
+      .option("poses-format", "LIST", kPosesFormatHelp, "visloc")
       .option("frames", "N", "evaluate this many test frames, evenly spaced (0 = all)", "0")
       .option("dump", "DIR",
               "also write each frame's predicted and ground-truth coordinates (SEQ/FRAME.pred.npy, .gt.npy, at the "
@@ -204,6 +205,7 @@ int cmd_eval(int argc, char** argv) {
   if (!args.parse(argc, argv)) return 0;
   if (args.get("scene").empty() || args.get("model").empty())
     throw UsageError("--scene DIR and --model MODEL_DIR are required");
+  const PoseFormats formats = pose_formats_from(args);
   Scene scene = Scene::open(args.get("scene"), scene_options_from(args));
   Model model = Model::load(args.get("model"), args.get("device"), args.get("precision"));
   EvaluationOptions eo;
@@ -284,15 +286,16 @@ int cmd_eval(int argc, char** argv) {
     j["coordinates"] = coordinate_accuracy_to_json(run.coordinates);
     j["median_coord_error_m"] = run.median_coord_error_m;
     save_json_file(out / "summary.json", j);
-    std::vector<PoseEstimate> est;
+    // Estimates of the solved frames; the ground truth of every frame (TUM's <seq>.gt.txt).
+    std::vector<PosedImage> est, truth;
     for (const auto& f : run.frames) {
-      if (!f.pose.success) continue;
       const FrameId id = FrameId::parse(f.pose.frame);
-      const std::string image = id.sequence + "/" + scene.paths(id).color.filename().string();  // as the oracle's
-      est.push_back(PoseEstimate{image, f.pose.world_from_cam_est.inverse()});
+      truth.push_back(posed_scene_frame(scene, id, f.pose.world_from_cam_gt));
+      if (f.pose.success) est.push_back(posed_scene_frame(scene, id, f.pose.world_from_cam_est));
     }
-    write_pose_estimates(out / "poses.txt", est);
-    std::printf("wrote %s/{frames.csv,coordinates.csv,summary.txt,summary.json,poses.txt}\n", out.c_str());
+    const std::vector<fs::path> pose_files = write_pose_files(out, est, formats, truth);
+    std::printf("wrote %s/{frames.csv,coordinates.csv,summary.txt,summary.json} and %zu pose file(s)%s\n", out.c_str(),
+                pose_files.size(), formats.visloc ? " (poses.txt: visloc format)" : "");
   }
   if (!args.get("report").empty()) {
     fs::path dir = args.get("report");
@@ -396,6 +399,11 @@ int cmd_bench_net(int argc, char** argv) {
 
 }  // namespace
 
+cv::Mat predict_frame_coords(const Args& args, const Frame& frame) {
+  const Model model = Model::load(args.get("model"), args.get("device"), args.get("precision"));
+  return model.predict(frame.color);
+}
+
 int localize_with_model(const Args& args) {
   if (args.positionals().empty()) throw UsageError("--model needs one or more IMAGE arguments");
   PinholeCamera camera = PinholeCamera::seven_scenes_color();
@@ -406,9 +414,11 @@ int localize_with_model(const Args& args) {
       throw UsageError("--intrinsics: expected FX,FY,CX,CY (pixels)");
     camera.fx = fx, camera.fy = fy, camera.cx = cx, camera.cy = cy;
   }
+  const PoseFormats formats = pose_formats_from(args);
   Model model = Model::load(args.get("model"), args.get("device"), args.get("precision"));
   SolverOptions so = solver_options_from(args);
   int failures = 0;
+  std::vector<PosedImage> posed;  // for --out
   for (size_t i = 0; i < args.positionals().size(); ++i) {
     const std::string& path = args.positionals()[i];
     cv::Mat color = read_color_image(path);
@@ -421,8 +431,13 @@ int localize_with_model(const Args& args) {
       continue;
     }
     std::printf("%s\n", format_pose_estimate(PoseEstimate{path, r.solver.cam_from_world}).c_str());
+    posed.push_back(posed_image_file(path, static_cast<int>(i), r.solver.world_from_cam, cam));
     std::fprintf(stderr, "%s: %d inliers, network %.0f ms, solver %.1f ms\n", path.c_str(), r.solver.inlier_count,
                  r.network_ms, r.solver.timings.total_ms);
+  }
+  if (!args.get("out").empty()) {
+    const size_t n = write_pose_files(args.get("out"), posed, formats).size();
+    std::fprintf(stderr, "wrote %zu pose file(s) to %s\n", n, args.get("out").c_str());
   }
   return failures ? 1 : 0;
 }

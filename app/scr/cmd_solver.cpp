@@ -45,6 +45,8 @@ int localize_oracle_mode(const Args& args) {
   o.thresholds.translation_m = args.get_double("threshold-cm") / 100.0;
   o.thresholds.rotation_deg = args.get_double("threshold-deg");
   o.check();
+  const PoseFormats formats = pose_formats_from(args);
+  if (!formats.visloc) throw UsageError("--oracle --out always writes poses.txt: keep visloc in --poses-format");
   Scene scene = Scene::open(args.get("scene"), scene_options_from(args));
   PinholeCamera cam = scene.camera();
   ProgressBar bar("localize --oracle " + scene.name(), static_cast<int64_t>(scene.frames(Split::kTest).size()));
@@ -59,8 +61,19 @@ int localize_oracle_mode(const Args& args) {
       std::printf("  %s: %s\n", f.evaluation.frame.c_str(), f.reason.empty() ? to_string(f.status) : f.reason.c_str());
   std::printf("%s", format_summary_table({run.summary}).c_str());
   if (!args.get("out").empty()) {
-    write_oracle_report(args.get("out"), run, o);
-    std::printf("wrote frames.csv, summary.txt, summary.json, poses.txt to %s\n", args.get("out").c_str());
+    write_oracle_report(args.get("out"), run, o);  // with poses.txt
+    // The other pose files asked for: estimates of the solved frames, the ground truth of all.
+    PoseFormats others = formats;
+    others.visloc = false;
+    std::vector<PosedImage> est, truth;
+    for (const OracleFrame& f : run.frames) {
+      const FrameId id = FrameId::parse(f.evaluation.frame);
+      truth.push_back(posed_scene_frame(scene, id, f.evaluation.world_from_cam_gt));
+      if (f.evaluation.success) est.push_back(posed_scene_frame(scene, id, f.evaluation.world_from_cam_est));
+    }
+    const size_t n = write_pose_files(args.get("out"), est, others, truth).size();
+    std::printf("wrote frames.csv, summary.txt, summary.json, poses.txt%s to %s\n",
+                n ? (" and " + std::to_string(n) + " more pose file(s)").c_str() : "", args.get("out").c_str());
   }
   return 0;
 }
@@ -89,7 +102,10 @@ int cmd_localize(int argc, char** argv) {
       .option("grid", "COLSxROWS", "correspondence grid over the coordinate image (N = cols * rows)", "40x40")
       .option("threshold-cm", "CM", "a frame is localised within this translation error", "5")
       .option("threshold-deg", "DEG", "and this rotation error", "5")
-      .option("out", "DIR", "write frames.csv, summary.txt, summary.json, poses.txt (pseudo-GT evaluation format)");
+      .option("out", "DIR",
+              "oracle: write frames.csv, summary.txt, summary.json, poses.txt (pseudo-GT evaluation format); network "
+              "mode: the pose files of the images that got a pose")
+      .option("poses-format", "LIST", kPosesFormatHelp, "visloc");
   add_solver_options(args);
   add_scene_options(args);
   args.note(

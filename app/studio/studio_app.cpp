@@ -7,6 +7,8 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "export/ply.h"
+#include "export/point_cloud.h"
 #include "recent_scenes.h"
 #include "status_bar.h"
 
@@ -36,25 +38,6 @@ ui::Bounds3 bounds_of_image(const cv::Mat& coords) {
       if (std::isfinite(p[0])) xyz.insert(xyz.end(), {p[0], p[1], p[2]});
     }
   return ui::quantile_bounds(xyz);
-}
-
-// Points of a coordinate image, every `stride`-th pixel, coloured by `color` (same size) or by `fallback`.
-void image_points(const cv::Mat& coords, const cv::Mat& color, int max_points, std::vector<float>& xyz,
-                  std::vector<uint8_t>& rgb) {
-  xyz.clear();
-  rgb.clear();
-  if (coords.empty()) return;
-  const int stride =
-      std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(coords.total()) / max_points))));
-  const bool has_color = !color.empty() && color.size() == coords.size();
-  for (int v = 0; v < coords.rows; v += stride)
-    for (int u = 0; u < coords.cols; u += stride) {
-      const cv::Vec3f& p = coords.at<cv::Vec3f>(v, u);
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
-      xyz.insert(xyz.end(), {p[0], p[1], p[2]});
-      cv::Vec3b c = has_color ? color.at<cv::Vec3b>(v, u) : cv::Vec3b(200, 200, 200);
-      rgb.insert(rgb.end(), {c[0], c[1], c[2]});
-    }
 }
 
 }  // namespace
@@ -106,6 +89,8 @@ StudioApp::StudioApp(StudioOptions options)
     view3d_.settings.show_ground_truth = false;
     view3d_.settings.show_predicted = false;
   }
+  const fs::path ply_dir = o.export_ply.empty() ? default_cache_dir() / "studio" / "ply" : o.export_ply;
+  std::snprintf(view3d_.export_dir, sizeof view3d_.export_dir, "%s", ply_dir.c_str());
   if (!o.scene_dir.empty()) open_scene(o.scene_dir);
   if (ctx_.scene && !o.frame.empty()) {
     try {
@@ -185,7 +170,7 @@ void StudioApp::open_scene(const std::string& dir_text) {
   prediction_.error_m = cv::Mat();
   renderer_.set_points(ui::PointSlot::kCloud, {}, {});
   ui::GeometryOptions go;
-  go.point_budget = ctx_.options.point_budget;
+  go.cloud.point_budget = ctx_.options.point_budget;
   geometry_worker_.request({scene.dir(), SceneOptions{}, go});
   thumbnails_.clear();
   view3d_.reset_requested = true;
@@ -282,18 +267,71 @@ void StudioApp::refresh_coordinate_images() {
 }
 
 void StudioApp::refresh_frame_points() {
-  std::vector<float> xyz;
-  std::vector<uint8_t> rgb;
-  if (ctx_.frame && ctx_.frame->frame)
-    image_points(ctx_.frame->frame->coords, ctx_.frame->frame->color, 20000, xyz, rgb);
-  renderer_.set_points(ui::PointSlot::kFrameGroundTruth, xyz, rgb);
-  xyz.clear();
-  rgb.clear();
+  // The engine's image_points, every n-th pixel so that about 20000 are drawn (the export writes them all).
+  constexpr int64_t kShown = 20000;
+  PointCloud points;
+  if (ctx_.frame && ctx_.frame->frame) {
+    const cv::Mat& coords = ctx_.frame->frame->coords;
+    points = image_points(coords, ctx_.frame->frame->color, stride_for_points(coords.size(), kShown));
+  }
+  renderer_.set_points(ui::PointSlot::kFrameGroundTruth, points.xyz, points.rgb);
+  points = {};
   const auto& p = prediction_.frame;
   if (p && !p->coords.empty())
-    image_points(p->coords, ui::coords_to_rgb(p->coords, ctx_.coordinate_bounds), 20000, xyz, rgb);
-  renderer_.set_points(ui::PointSlot::kFramePredicted, xyz, rgb);
+    points = image_points(p->coords, ui::coords_to_rgb(p->coords, ctx_.coordinate_bounds),
+                          stride_for_points(p->coords.size(), kShown));
+  renderer_.set_points(ui::PointSlot::kFramePredicted, points.xyz, points.rgb);
   view3d_.dirty = true;
+}
+
+std::vector<fs::path> StudioApp::export_ply(const fs::path& dir) {
+  std::vector<fs::path> written;
+  if (!ctx_.scene) throw Error("no scene is open");
+  const std::string scene = ctx_.scene->name();
+  if (geometry_ && geometry_->complete && geometry_->error.empty()) {
+    PointCloud cloud;
+    cloud.xyz = geometry_->xyz;
+    cloud.rgb = geometry_->rgb;
+    written.push_back(dir / (scene + "-cloud.ply"));
+    write_ply(written.back(), cloud, cloud_comments(scene, "scene cloud"));
+  }
+  const auto& frame = ctx_.frame;
+  if (frame && frame->frame) {
+    const std::string stem = scene + "-" + frame->id.sequence + "-" + frame->id.stem();
+    written.push_back(dir / (stem + "-gt.ply"));
+    write_ply(written.back(), image_points(frame->frame->coords, frame->frame->color),
+              cloud_comments(scene, "ground truth of " + frame->id.name()));
+    const auto& p = prediction_.frame;
+    if (p && !p->coords.empty() && p->id == frame->id) {
+      written.push_back(dir / (stem + "-predicted.ply"));
+      write_ply(written.back(), image_points(p->coords, frame->frame->color),
+                cloud_comments(scene, "prediction of " + frame->id.name()));
+    }
+  }
+  if (written.empty()) throw Error("nothing to export yet (the cloud is loading, no frame is shown)");
+  return written;
+}
+
+void StudioApp::export_ply_to(const fs::path& dir) {
+  try {
+    const std::vector<fs::path> files = export_ply(dir);
+    export_outcome_ = "wrote " + std::to_string(files.size()) + " PLY file(s) to " + dir.string();
+    ctx_.notify(export_outcome_, false);
+  } catch (const std::exception& e) {
+    export_outcome_ = std::string("export PLY: ") + e.what();
+    ctx_.notify(export_outcome_, true);
+  }
+}
+
+std::string StudioApp::export_ply_note() const {
+  if (!ctx_.scene) return "Open a scene first.";
+  std::string note = geometry_ && geometry_->complete ? "writes the cloud" : "the cloud is still loading";
+  if (ctx_.frame && ctx_.frame->frame) {
+    note += ", " + ctx_.frame->id.name() + "'s ground truth";
+    const auto& p = prediction_.frame;
+    if (p && !p->coords.empty() && p->id == ctx_.frame->id) note += " and prediction";
+  }
+  return export_outcome_.empty() ? note : note + "\n" + export_outcome_;
 }
 
 void StudioApp::refresh_lines() {
@@ -461,6 +499,12 @@ void StudioApp::frame(const ui::FrameTiming& timing) {
   take_worker_results();
   for (auto& t : tools_) t->update();
   ready_ = compute_ready();  // before drawing: what is ready now is what this frame shows
+  if (ready_ && !ctx_.options.export_ply.empty() && !ply_exported_) {
+    // --export-ply: "export PLY" pressed once everything asked for is shown; the frame after it is ready.
+    ply_exported_ = true;
+    ready_ = false;
+    export_ply_to(ctx_.options.export_ply);
+  }
   // Training ended with a model loaded: go back to the model's prediction of the browsed frame.
   if (was_snapshot && !use_snapshot_prediction() && ctx_.model) predict_browsed_frame();
   ui::SceneBrowserState& b = ctx_.browser;
@@ -483,6 +527,7 @@ Json StudioApp::state_json() const {
   j["tool"] = ui::tool_info(ctx_.active_tool).name;
   j["frame"] = ctx_.requested_frame ? ctx_.requested_frame->name() : "";
   j["source"] = ctx_.source.label();
+  if (!export_outcome_.empty()) j["export_ply"] = export_outcome_;
   for (const auto& t : tools_) t->write_state(j);
   return j;
 }

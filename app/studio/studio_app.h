@@ -77,6 +77,11 @@ class StudioApp final : private StudioHost {
   void predict_browsed_frame();
   void refresh_coordinate_images();
   void refresh_frame_points();
+  // "export PLY": the scene's cloud as shown, the browsed frame's ground-truth points and the model's predicted
+  // points of that frame (every valid pixel), as binary PLY files in `dir`; returns the files written.
+  std::vector<fs::path> export_ply(const fs::path& dir);
+  std::string export_ply_note() const;      // what export_ply writes now
+  void export_ply_to(const fs::path& dir);  // export_ply, its outcome (or error) as the notice
   void request_thumbnails();
   ui::Bounds3 coordinate_bounds() const;
   bool use_snapshot_prediction() const;
@@ -132,6 +137,8 @@ class StudioApp final : private StudioHost {
   int play_wait_ = 0;
   bool cuda_ = false;
   bool ready_ = false;
+  bool ply_exported_ = false;  // --export-ply done
+  std::string export_outcome_;
 };
 
 }  // namespace scr::studio

@@ -29,6 +29,7 @@ struct StudioOptions {
   fs::path train_out;                       // --train-out DIR (default: <cache>/studio/<scene>-model)
   bool train_force = false;                 // --train-force: the run may replace the model its folder holds
   int64_t point_budget = 300000;            // --points N
+  fs::path export_ply;                      // --export-ply DIR: press the 3D view's "export PLY" once all is shown
   std::string device = "auto";              // --device for models
   fs::path recent_file;                     // default: $XDG_CONFIG_HOME/scr/recent.json
   // Start-up state of the tools (the screenshot tests set it; the user sets it in the panels).

@@ -125,6 +125,12 @@ std::vector<StudioFlag> make_flags() {
     set(s, x);
     s.points_given = true;
   };
+  v.push_back(path_flag(
+      "export-ply", "DIR", kGeneral,
+      "once the scene's cloud, the browsed frame and its prediction (with --model) are shown, press the 3D view's "
+      "\"export PLY\" with DIR: DIR/<scene>-cloud.ply, <scene>-<seq>-<frame>-gt.ply, ...-predicted.ply (as `scr "
+      "export cloud` writes them)",
+      +[](S& s) -> fs::path& { return s.app.export_ply; }));
   v.push_back(bool_flag(
       "train", kGeneral, "start training at once (options: the cpu preset, --train-config, --train-set, --train-steps)",
       +[](S& s) -> bool& { return s.app.train; }));

@@ -122,7 +122,9 @@ void StudioApp::draw_view3d(const ui::PanelRect& rect, bool fixed, int flags) {
     info.frame_points = renderer_.point_count(ui::PointSlot::kFrameGroundTruth);
     info.predicted_points = renderer_.point_count(ui::PointSlot::kFramePredicted);
     if (ctx_.scene && (!geometry_ || !geometry_->complete)) info.status = "loading point cloud ...";
-    ui::draw_view3d_panel(renderer_, view3d_, info);
+    info.export_note = export_ply_note();
+    const ui::View3DAction a = ui::draw_view3d_panel(renderer_, view3d_, info);
+    if (a.export_dir) export_ply_to(*a.export_dir);
   }
   ImGui::End();
   ImGui::PopStyleVar();

@@ -2,4 +2,4 @@
 # the one per-frame pipeline (frame_pipeline.h) that every caller runs a frame with.
 scr_add_module(eval
   SOURCES coordinate_metrics.cpp frame_pipeline.cpp oracle.cpp plots.cpp pose_metrics.cpp report.cpp
-  DEPS scr::core scr::geometry scr::data scr::solver scr_opencv Eigen3::Eigen)
+  DEPS scr::core scr::geometry scr::data scr::export scr::solver scr_opencv Eigen3::Eigen)

@@ -21,18 +21,6 @@ Json finite_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr
 
 }  // namespace
 
-Eigen::Vector4d quaternion_wxyz(const Eigen::Matrix3d& rotation) {
-  Eigen::Quaterniond q(nearest_rotation(rotation));
-  q.normalize();
-  Eigen::Vector4d out(q.w(), q.x(), q.y(), q.z());
-  if (out[0] < 0) out = -out;
-  return out;
-}
-
-Eigen::Matrix3d rotation_from_quaternion_wxyz(const Eigen::Vector4d& q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-}
-
 std::string format_frames_csv(const std::vector<FrameEvaluation>& frames) {
   std::ostringstream os;
   os << "frame,success,within,rotation_deg,translation_m,inliers,time_ms,tx,ty,tz,qw,qx,qy,qz\n";
@@ -177,6 +165,25 @@ void write_pose_estimates(const fs::path& path, const std::vector<PoseEstimate>&
 
 std::vector<PoseEstimate> read_pose_estimates(const fs::path& path) {
   return parse_pose_estimates(read_file_text(path), path.string());
+}
+
+std::vector<fs::path> write_pose_files(const fs::path& dir, const std::vector<PosedImage>& estimates,
+                                       const PoseFormats& formats, const std::vector<PosedImage>& truth) {
+  std::vector<fs::path> written;
+  if (formats.visloc) {
+    std::vector<PoseEstimate> visloc;
+    for (const PosedImage& p : estimates) visloc.push_back(PoseEstimate{p.name, p.world_from_cam.inverse()});
+    write_pose_estimates(dir / "poses.txt", visloc);
+    written.push_back(dir / "poses.txt");
+  }
+  if (formats.tum) {
+    for (const fs::path& f : write_tum_trajectories(dir / "tum", estimates)) written.push_back(f);
+    if (!truth.empty())
+      for (const fs::path& f : write_tum_trajectories(dir / "tum", truth, ".gt.txt")) written.push_back(f);
+  }
+  if (formats.colmap)
+    for (const fs::path& f : write_colmap_model(dir / "colmap", estimates)) written.push_back(f);
+  return written;
 }
 
 }  // namespace scr

@@ -12,6 +12,7 @@
 #include "core/json_io.h"
 #include "eval/coordinate_metrics.h"
 #include "eval/pose_metrics.h"
+#include "export/pose_files.h"
 
 namespace scr {
 
@@ -25,10 +26,6 @@ std::string format_summary_table(const std::vector<PoseSummary>& summaries);
 Json summary_to_json(const PoseSummary& summary);  // non-finite numbers become null
 Json histograms_to_json(const ErrorHistograms& histograms);
 Json coordinate_accuracy_to_json(const CoordinateAccuracy& accuracy);
-
-// The unit quaternion (w, x, y, z) of a rotation (taken to the nearest rotation first), with w >= 0.
-Eigen::Vector4d quaternion_wxyz(const Eigen::Matrix3d& rotation);
-Eigen::Matrix3d rotation_from_quaternion_wxyz(const Eigen::Vector4d& q);  // q need not be normalised
 
 struct PoseEstimate {
   std::string image;      // e.g. "seq-02/frame-000190.color.png"
@@ -45,5 +42,15 @@ std::string format_pose_estimates(const std::vector<PoseEstimate>& estimates);  
 std::vector<PoseEstimate> parse_pose_estimates(const std::string& text, const std::string& name);
 void write_pose_estimates(const fs::path& path, const std::vector<PoseEstimate>& estimates);
 std::vector<PoseEstimate> read_pose_estimates(const fs::path& path);
+
+// The pose files of a set of localised images, into `dir` (created), as `formats` asks:
+//  visloc  poses.txt (format_pose_estimates above; cam_from_world = world_from_cam.inverse()),
+//  tum     tum/<trajectory>.txt per trajectory (export/pose_files.h), and tum/<trajectory>.gt.txt from `truth`
+//          when it is given (the ground truth of the same images, failures included, for evo and the like),
+//  colmap  colmap/cameras.txt, images.txt, points3D.txt (export/pose_files.h).
+// `estimates` holds the images that got a pose. Returns the files written. scr eval, scr localize (both
+// modes) and nothing else write pose files, all through this function.
+std::vector<fs::path> write_pose_files(const fs::path& dir, const std::vector<PosedImage>& estimates,
+                                       const PoseFormats& formats, const std::vector<PosedImage>& truth = {});
 
 }  // namespace scr

@@ -32,6 +32,18 @@ double orthonormality_error(const Eigen::Matrix3d& m) {
   return (s.array() - 1.0).abs().maxCoeff();
 }
 
+Eigen::Vector4d quaternion_wxyz(const Eigen::Matrix3d& rotation) {
+  Eigen::Quaterniond q(nearest_rotation(rotation));
+  q.normalize();
+  Eigen::Vector4d out(q.w(), q.x(), q.y(), q.z());
+  if (out[0] < 0) out = -out;
+  return out;
+}
+
+Eigen::Matrix3d rotation_from_quaternion_wxyz(const Eigen::Vector4d& q) {
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+}
+
 Eigen::Matrix3d rotation_from_axis_angle(const Eigen::Vector3d& omega) {
   double angle = omega.norm();
   if (angle < 1e-12) {

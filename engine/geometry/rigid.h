@@ -31,6 +31,11 @@ Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& m);
 // max_i |sigma_i - 1| over the singular values of `m`: how far `m` is from an orthonormal matrix.
 double orthonormality_error(const Eigen::Matrix3d& m);
 
+// The unit quaternion (w, x, y, z) of a rotation (taken to the nearest rotation first), with w >= 0; and back
+// (q need not be normalised). The pose files (eval/report.h, export/pose_files.h) write rotations this way.
+Eigen::Vector4d quaternion_wxyz(const Eigen::Matrix3d& rotation);
+Eigen::Matrix3d rotation_from_quaternion_wxyz(const Eigen::Vector4d& q);
+
 // so(3) exponential map: axis-angle vector (radians) to rotation matrix, and its inverse.
 Eigen::Matrix3d rotation_from_axis_angle(const Eigen::Vector3d& omega);
 Eigen::Vector3d axis_angle_from_rotation(const Eigen::Matrix3d& rotation);

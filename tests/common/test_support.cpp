@@ -98,4 +98,12 @@ fs::path build_dir() {
   return env ? fs::path(env) : fs::current_path();
 }
 
+std::string python_with(const std::string& modules) {
+  for (const char* python : {"python3", "/usr/bin/python3"}) {
+    const std::string cmd = std::string(python) + " -c 'import " + modules + "' > /dev/null 2>&1";
+    if (run_capture(cmd).first == 0) return python;
+  }
+  return "";
+}
+
 }  // namespace scr::test

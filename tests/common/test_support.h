@@ -53,4 +53,8 @@ fs::path build_dir();
 // Add " 2>&1" to `cmd` to read stderr too.
 std::pair<int, std::string> run_capture(const std::string& cmd);
 
+// A Python interpreter that imports `modules` ("numpy", "torch, numpy"): python3 on PATH, else /usr/bin/python3
+// (Debian's python3-numpy / python3-torch live there when PATH has another python3); "" when neither does.
+std::string python_with(const std::string& modules);
+
 }  // namespace scr::test

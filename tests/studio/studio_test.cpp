@@ -313,7 +313,7 @@ TEST(studio, frustum_has_apex_at_the_camera_centre) {
 TEST(studio, scene_geometry_respects_the_budget_and_is_deterministic) {
   fs::path dir = scene();
   ui::GeometryOptions o;
-  o.point_budget = 5000;
+  o.cloud.point_budget = 5000;
   ui::SceneGeometry a = ui::build_scene_geometry(dir, SceneOptions{}, o),
                     b = ui::build_scene_geometry(dir, SceneOptions{}, o);
   ASSERT_TRUE(a.error.empty()) << a.error;
