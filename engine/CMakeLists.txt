@@ -4,6 +4,7 @@ add_subdirectory(geometry)
 add_subdirectory(data)
 add_subdirectory(augment)
 add_subdirectory(solver)
+add_subdirectory(export)
 add_subdirectory(eval)
 # net and train build their torch-free parts (model.json, train options, checkpoint sets) without LibTorch too.
 add_subdirectory(net)

@@ -133,4 +133,23 @@ std::vector<PoseEstimate> read_pose_estimates(const fs::path& path) {
   return parse_pose_estimates(read_file_text(path), path.string());
 }
 
+std::vector<fs::path> write_pose_files(const fs::path& dir, const std::vector<PosedImage>& estimates,
+                                       const PoseFormats& formats, const std::vector<PosedImage>& truth) {
+  std::vector<fs::path> written;
+  if (formats.visloc) {
+    std::vector<PoseEstimate> visloc;
+    for (const PosedImage& p : estimates) visloc.push_back(PoseEstimate{p.name, p.world_from_cam.inverse()});
+    write_pose_estimates(dir / "poses.txt", visloc);
+    written.push_back(dir / "poses.txt");
+  }
+  if (formats.tum) {
+    for (const fs::path& f : write_tum_trajectories(dir / "tum", estimates)) written.push_back(f);
+    if (!truth.empty())
+      for (const fs::path& f : write_tum_trajectories(dir / "tum", truth, ".gt.txt")) written.push_back(f);
+  }
+  if (formats.colmap)
+    for (const fs::path& f : write_colmap_model(dir / "colmap", estimates)) written.push_back(f);
+  return written;
+}
+
 }  // namespace scr

@@ -13,6 +13,7 @@
 #include "core/json_io.h"
 #include "eval/coordinate_metrics.h"
 #include "eval/pose_metrics.h"
+#include "export/pose_files.h"
 
 namespace scr {
 
@@ -42,5 +43,15 @@ std::string format_pose_estimates(const std::vector<PoseEstimate>& estimates);  
 std::vector<PoseEstimate> parse_pose_estimates(const std::string& text, const std::string& name);
 void write_pose_estimates(const fs::path& path, const std::vector<PoseEstimate>& estimates);
 std::vector<PoseEstimate> read_pose_estimates(const fs::path& path);
+
+// The pose files of a set of localised images, into `dir` (created), as `formats` asks:
+//  visloc  poses.txt (format_pose_estimates above; cam_from_world = world_from_cam.inverse()),
+//  tum     tum/<trajectory>.txt per trajectory (export/pose_files.h), and tum/<trajectory>.gt.txt from `truth`
+//          when it is given (the ground truth of the same images, failures included, for evo and the like),
+//  colmap  colmap/cameras.txt, images.txt, points3D.txt (export/pose_files.h).
+// `estimates` holds the images that got a pose. Returns the files written. scr eval, scr localize (both
+// modes) and nothing else write pose files, all through this function.
+std::vector<fs::path> write_pose_files(const fs::path& dir, const std::vector<PosedImage>& estimates,
+                                       const PoseFormats& formats, const std::vector<PosedImage>& truth = {});
 
 }  // namespace scr
