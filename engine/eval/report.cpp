@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "core/error.h"
@@ -52,6 +53,58 @@ void write_frames_csv(const fs::path& path, const std::vector<FrameEvaluation>& 
   write_file_atomic(path, format_frames_csv(frames));
 }
 
+std::vector<FrameEvaluation> parse_frames_csv(const std::string& text, const std::string& name) {
+  static const char* kHeader = "frame,success,within,rotation_deg,translation_m,inliers,time_ms,tx,ty,tz,qw,qx,qy,qz";
+  std::vector<FrameEvaluation> out;
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string where = name + ":" + std::to_string(line_no);
+    if (line_no == 1) {
+      if (line != kHeader) fail(where, std::string("not the header of a frames CSV (expected '") + kHeader + "')");
+      continue;
+    }
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    if (cells.size() != 14) fail(where, "expected 14 comma-separated values, found " + std::to_string(cells.size()));
+    double v[13];
+    for (int k = 0; k < 13; ++k) {
+      const std::string& c = cells[k + 1];
+      char* end = nullptr;
+      v[k] = std::strtod(c.c_str(), &end);
+      if (c.empty() || *end) fail(where, "column " + std::to_string(k + 2) + ": '" + c + "' is not a number");
+    }
+    FrameEvaluation f;
+    f.frame = cells[0];
+    if (f.frame.empty()) fail(where, "the frame name is empty");
+    if ((v[0] != 0 && v[0] != 1) || (v[1] != 0 && v[1] != 1)) fail(where, "success and within must be 0 or 1");
+    f.success = v[0] == 1;
+    f.within = v[1] == 1;
+    f.rotation_deg = v[2];
+    f.translation_m = v[3];
+    f.inliers = static_cast<int>(v[4]);
+    f.time_ms = v[5];
+    if (std::isnan(f.rotation_deg) || std::isnan(f.translation_m) || f.rotation_deg < 0 || f.translation_m < 0)
+      fail(where, "the errors must be non-negative numbers or inf");
+    const Eigen::Vector4d q(v[9], v[10], v[11], v[12]);
+    if (!(q.norm() > 1e-6) || !q.allFinite()) fail(where, "quaternion is zero or not finite");
+    f.world_from_cam_est.rotation = rotation_from_quaternion_wxyz(q);
+    f.world_from_cam_est.translation = {v[6], v[7], v[8]};
+    out.push_back(f);
+  }
+  if (line_no == 0) fail(name, "empty (expected the header of a frames CSV)");
+  return out;
+}
+
+std::vector<FrameEvaluation> read_frames_csv(const fs::path& path) {
+  return parse_frames_csv(read_file_text(path), path.string());
+}
+
 std::string format_summary_table(const std::vector<PoseSummary>& summaries) {
   std::ostringstream os;
   char buf[256];
@@ -100,12 +153,43 @@ Json coordinate_accuracy_to_json(const CoordinateAccuracy& a) {
   for (size_t k = 0; k < a.thresholds_m.size(); ++k)
     rows.push_back({{"threshold_m", a.thresholds_m[k]},
                     {"share_within", a.share_within(k)},
+                    {"within", a.within[k]},
                     {"mean_error_within_m", finite_or_null(a.mean_error_within_m(k))}});
   return Json{{"compared", a.compared},
               {"predicted", a.predicted},
               {"ground_truth", a.ground_truth},
               {"mean_error_m", finite_or_null(a.mean_error_m())},
               {"thresholds", rows}};
+}
+
+CoordinateAccuracy coordinate_accuracy_from_json(const Json& j, const std::string& where) {
+  auto count = [&](const Json& o, const char* key, const std::string& at) -> int64_t {
+    if (!o.is_object() || !o.contains(key) || !o.at(key).is_number_integer() || o.at(key).get<int64_t>() < 0)
+      fail(at, std::string("key '") + key + "' is missing or not a non-negative integer");
+    return o.at(key).get<int64_t>();
+  };
+  auto mean = [&](const Json& o, const char* key, const std::string& at) -> double {
+    if (!o.contains(key) || !(o.at(key).is_number() || o.at(key).is_null()))
+      fail(at, std::string("key '") + key + "' is missing or not a number");
+    return o.at(key).is_null() ? 0.0 : o.at(key).get<double>();
+  };
+  CoordinateAccuracy a;
+  a.compared = count(j, "compared", where);
+  a.predicted = count(j, "predicted", where);
+  a.ground_truth = count(j, "ground_truth", where);
+  a.error_sum = mean(j, "mean_error_m", where) * a.compared;
+  if (!j.contains("thresholds") || !j.at("thresholds").is_array()) fail(where, "key 'thresholds' is not a list");
+  for (const Json& row : j.at("thresholds")) {
+    const std::string at = where + ": thresholds[" + std::to_string(a.thresholds_m.size()) + "]";
+    if (!row.is_object() || !row.contains("threshold_m") || !row.at("threshold_m").is_number())
+      fail(at, "key 'threshold_m' is missing or not a number");
+    a.thresholds_m.push_back(row.at("threshold_m").get<double>());
+    const int64_t within = count(row, "within", at);
+    if (within > a.compared) fail(at, "'within' is larger than 'compared'");
+    a.within.push_back(within);
+    a.error_sum_within.push_back(mean(row, "mean_error_within_m", at) * within);
+  }
+  return a;
 }
 
 std::string format_pose_estimate(const PoseEstimate& e) {

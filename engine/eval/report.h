@@ -19,12 +19,22 @@ namespace scr {
 // world_from_cam as tx,ty,tz,qw,qx,qy,qz (camera-to-world; errors "inf" on failure).
 std::string format_frames_csv(const std::vector<FrameEvaluation>& frames);
 void write_frames_csv(const fs::path& path, const std::vector<FrameEvaluation>& frames);
+// Reads that CSV back (frame, success, within, errors, inliers, time and the estimate; the ground-truth pose is
+// not in the file and stays the identity). Throws scr::Error("<name>:<line>: ...") on a wrong header, a
+// missing column or a value that is not a number.
+std::vector<FrameEvaluation> parse_frames_csv(const std::string& text, const std::string& name);
+std::vector<FrameEvaluation> read_frames_csv(const fs::path& path);
 
 // A fixed-width table, one row per summary: frames, solved, within (share and count), medians, time, inliers.
 std::string format_summary_table(const std::vector<PoseSummary>& summaries);
 Json summary_to_json(const PoseSummary& summary);  // non-finite numbers become null
 Json histograms_to_json(const ErrorHistograms& histograms);
+// compared / predicted / ground_truth pixels, mean error, and per threshold the share, the pixel count
+// ("within") and the mean error of those pixels.
 Json coordinate_accuracy_to_json(const CoordinateAccuracy& accuracy);
+// The counts back from that JSON (sums of errors from the means), so that accuracies of several files add up.
+// Throws scr::Error("<where>: ...") naming the key that is missing or of the wrong type.
+CoordinateAccuracy coordinate_accuracy_from_json(const Json& json, const std::string& where);
 
 // The unit quaternion (w, x, y, z) of a rotation (taken to the nearest rotation first), with w >= 0.
 Eigen::Vector4d quaternion_wxyz(const Eigen::Matrix3d& rotation);
