@@ -3,6 +3,8 @@ file(GLOB SCR_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_
 if(NOT SCR_WITH_TORCH)
   # The network commands need engine/net and engine/train.
   list(FILTER SCR_COMMAND_SOURCES EXCLUDE REGEX "cmd_net[^/]*\\.cpp$")
+else()
+  list(APPEND SCR_COMMAND_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/train_args.cpp)  # scr train's and bench scenes' flags
 endif()
 add_executable(scr main.cpp cli.cpp ${SCR_COMMAND_SOURCES})
 target_include_directories(scr PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -4,7 +4,6 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
-#include <thread>
 
 #include "cli.h"
 #include "core/error.h"
@@ -13,12 +12,14 @@
 #include "core/rng.h"
 #include "data/image_io.h"
 #include "data/npy.h"
-#include "eval/plots.h"
 #include "eval/report.h"
 #include "net/bench.h"
 #include "net/model.h"
+#include "reloc/evaluation_files.h"
 #include "reloc/relocalizer.h"
+#include "train/run_training.h"
 #include "train/training_session.h"
+#include "train_args.h"
 
 namespace scr::cli {
 namespace {
@@ -43,13 +44,6 @@ int cmd_train(int argc, char** argv) {
       .option("out", "MODEL_DIR",
               "model folder: model.json, weights.pt, checkpoint.pt, train_state.json (the latest checkpoint set, "
               "checkpoint-STEP/, named by checkpoint.json), metrics.jsonl")
-      .option("preset", "NAME",
-              "paper (the paper's schedule: width 1, 640x480, batch 16, 800 epochs) or cpu (minutes on a laptop CPU, "
-              "see docs/training.md)",
-              "cpu")
-      .option("config", "FILE",
-              "training config JSON applied over the preset (keys as in the saved model.json 'train')")
-      .flag("no-augment", "train without augmentation (the paper's 'noaug' ablation)")
       .flag("resume", "continue from MODEL_DIR's checkpoint (same step, schedule and optimiser state)")
       .flag("force",
             "a new run into a MODEL_DIR that holds a model replaces it (without --force or --resume that is an "
@@ -57,12 +51,10 @@ int cmd_train(int argc, char** argv) {
       .option("init", "MODEL_DIR",
               "start a new run from this model's weights, BatchNorm statistics and scene centre (same width and "
               "BatchNorm; the input size may differ; ignored by --resume once a checkpoint exists)")
-      .option("input", "WxH", "network input resolution (both of --input-width and --input-height)")
       .flag("print-config",
             "print the training options the preset, --config and flags resolve to (JSON, as --config reads it and "
             "model.json saves it) and exit; needs no --scene or --out");
-  args.section("training options (each a key of the config and of model.json's 'train'; over the preset and --config)");
-  add_field_flags(args, train_option_fields());
+  add_train_options(args);
   args.section("scene options");
   add_scene_options(args, false);
   char note[640];
@@ -77,14 +69,7 @@ int cmd_train(int argc, char** argv) {
       resolve_precision(cpu.precision, "cpu").c_str());
   args.note(note);
   if (!args.parse(argc, argv)) return 0;
-  TrainOptions o = TrainOptions::preset_options(args.get("preset"));
-  if (!args.get("config").empty()) o.merge_json(load_json_file(args.get("config")), args.get("config"));
-  if (args.has("no-augment")) o.augment = false;
-  if (args.has("steps") && args.has("epochs")) throw UsageError("--steps and --epochs: give one of them");
-  apply_field_flags(args, train_option_fields(), o);
-  if (args.has("epochs")) o.max_steps = 0;  // the run length in epochs
-  if (args.has("input")) std::tie(o.input_width, o.input_height) = args.get_size("input");
-  o.check();
+  const TrainOptions o = train_options_from(args);
   if (args.has("print-config")) {
     std::printf("%s\n", o.to_json().dump(2).c_str());
     return 0;
@@ -104,77 +89,59 @@ int cmd_train(int argc, char** argv) {
   TrainingSession session(req);
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
-  session.start();
   std::unique_ptr<ProgressBar> bar;
-  int rc = 0;
-  bool done = false;
-  bool stop_sent = false;
-  while (!done) {
-    if (const int signal = g_signal; signal != 0 && !stop_sent) {
-      std::fprintf(stderr, "\n%s: writing a checkpoint (resume with --resume)\n",
-                   signal == SIGTERM ? "terminated (SIGTERM)" : "interrupted");
-      session.stop();
-      stop_sent = true;
-    }
-    std::optional<TrainEvent> ev = session.poll();
-    if (!ev) {
-      if (!session.running()) {
-        // The job ended; drain what is left.
-        if (!(ev = session.poll())) break;
-      } else {
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        continue;
-      }
-    }
+  const auto on_event = [&](const TrainEvent& ev) {
     char extra[160];
-    switch (ev->kind) {
+    switch (ev.kind) {
       case TrainEvent::Kind::kMessage:
-        std::fprintf(stderr, "%s\n", ev->message.c_str());
+        std::fprintf(stderr, "%s\n", ev.message.c_str());
         break;
       case TrainEvent::Kind::kStep:
-        if (!bar) bar = std::make_unique<ProgressBar>("train", ev->total_steps);
+        if (!bar) bar = std::make_unique<ProgressBar>("train", ev.total_steps);
         {
           char ray[32] = "";  // the ray angle term, when it is on (ray_angle_weight > 0)
-          if (ev->ray_angle_px > 0) std::snprintf(ray, sizeof ray, "  ray %.2f px", ev->ray_angle_px);
-          std::snprintf(extra, sizeof extra, "loss %.4f m%s  lr %.2g  epoch %.1f", ev->loss, ray, ev->learning_rate,
-                        ev->epoch);
+          if (ev.ray_angle_px > 0) std::snprintf(ray, sizeof ray, "  ray %.2f px", ev.ray_angle_px);
+          std::snprintf(extra, sizeof extra, "loss %.4f m%s  lr %.2g  epoch %.1f", ev.loss, ray, ev.learning_rate,
+                        ev.epoch);
         }
-        bar->set_rate(ev->steps_per_s);
-        bar->set_elapsed(ev->elapsed_s);  // from the run's first step, not from this first logged one
-        bar->update(ev->step, extra);
+        bar->set_rate(ev.steps_per_s);
+        bar->set_elapsed(ev.elapsed_s);  // from the run's first step, not from this first logged one
+        bar->update(ev.step, extra);
         break;
       case TrainEvent::Kind::kValidation:
-        std::fprintf(stderr,
-                     "\nstep %lld: validation on %d test frames: median coordinate error %.1f cm, %.1f %% within 5 cm "
-                     "/ 5 deg (median %.1f cm, %.2f deg)\n",
-                     static_cast<long long>(ev->step), ev->validation.frames, 100 * ev->validation.median_coord_error_m,
-                     100 * ev->validation.within_share, 100 * ev->validation.median_translation_m,
-                     ev->validation.median_rotation_deg);
+        std::fprintf(stderr, "\n%s\n", describe_validation(ev).c_str());
         break;
       case TrainEvent::Kind::kCheckpoint:
-        log_debug("checkpoint at step ", ev->step, ": ", ev->message);
+        log_debug("checkpoint at step ", ev.step, ": ", ev.message);
         break;
       case TrainEvent::Kind::kFinished:
         if (bar) bar->finish();
-        std::printf("trained %lld steps in %s; model in %s\n", static_cast<long long>(ev->step),
-                    format_duration(ev->elapsed_s).c_str(), req.out_dir.c_str());
-        done = true;
+        std::printf("trained %lld steps in %s; model in %s\n", static_cast<long long>(ev.step),
+                    format_duration(ev.elapsed_s).c_str(), req.out_dir.c_str());
         break;
       case TrainEvent::Kind::kStopped:
         std::printf("\nstopped at step %lld of %lld; checkpoint in %s (continue with --resume)\n",
-                    static_cast<long long>(ev->step), static_cast<long long>(ev->total_steps), req.out_dir.c_str());
-        done = true;
-        rc = 128 + (g_signal != 0 ? g_signal.load() : SIGINT);  // 130 after Ctrl-C, 143 after SIGTERM
+                    static_cast<long long>(ev.step), static_cast<long long>(ev.total_steps), req.out_dir.c_str());
         break;
       case TrainEvent::Kind::kFailed:
-        std::fprintf(stderr, "\nscr train: error: %s\n", ev->message.c_str());
-        done = true;
-        rc = 1;
+        std::fprintf(stderr, "\nscr train: error: %s\n", ev.message.c_str());
         break;
     }
-  }
-  session.wait();
-  return rc;
+  };
+  bool stop_told = false;
+  const auto should_stop = [&] {
+    const int signal = g_signal;
+    if (signal != 0 && !stop_told) {
+      std::fprintf(stderr, "\n%s: writing a checkpoint (resume with --resume)\n",
+                   signal == SIGTERM ? "terminated (SIGTERM)" : "interrupted");
+      stop_told = true;
+    }
+    return signal != 0;
+  };
+  const TrainEvent last = run_training_to_end(session, on_event, should_stop);
+  if (last.kind == TrainEvent::Kind::kStopped)
+    return 128 + (g_signal != 0 ? g_signal.load() : SIGINT);  // 130 after Ctrl-C, 143 after SIGTERM
+  return last.kind == TrainEvent::Kind::kFinished ? 0 : 1;
 }
 
 int cmd_eval(int argc, char** argv) {
@@ -266,41 +233,14 @@ int cmd_eval(int argc, char** argv) {
         "ground-truth pose: median %.0f inliers; of the %d solved frames outside the thresholds, %d have an "
         "estimate with more inliers than the ground truth (there the coordinates, not the search, fail)\n",
         median(truth_inliers), wrong, truth_beaten);
-  std::vector<FrameEvaluation> poses;
-  for (const auto& f : run.frames) poses.push_back(f.pose);
   if (!args.get("out").empty()) {
-    fs::path out = args.get("out");
-    write_frames_csv(out / "frames.csv", poses);
-    std::string coords_csv = "frame,coord_median_error_m,inliers,truth_inliers\n";
-    for (const auto& f : run.frames) {
-      char line[160];
-      std::snprintf(line, sizeof line, "%s,%.6f,%d,%d\n", f.pose.frame.c_str(), f.coord_median_error_m, f.pose.inliers,
-                    f.truth_inliers);
-      coords_csv += line;
-    }
-    write_file_atomic(out / "coordinates.csv", coords_csv);
-    write_file_atomic(out / "summary.txt", format_summary_table({run.summary}));
-    Json j = summary_to_json(run.summary);
-    j["coordinates"] = coordinate_accuracy_to_json(run.coordinates);
-    j["median_coord_error_m"] = run.median_coord_error_m;
-    save_json_file(out / "summary.json", j);
-    std::vector<PoseEstimate> est;
-    for (const auto& f : run.frames) {
-      if (!f.pose.success) continue;
-      const FrameId id = FrameId::parse(f.pose.frame);
-      const std::string image = id.sequence + "/" + scene.paths(id).color.filename().string();  // as the oracle's
-      est.push_back(PoseEstimate{image, f.pose.world_from_cam_est.inverse()});
-    }
-    write_pose_estimates(out / "poses.txt", est);
+    const fs::path out = args.get("out");
+    write_evaluation_files(out, scene, run);
     std::printf("wrote %s/{frames.csv,coordinates.csv,summary.txt,summary.json,poses.txt}\n", out.c_str());
   }
   if (!args.get("report").empty()) {
-    fs::path dir = args.get("report");
-    ErrorHistograms h = error_histograms(poses);
-    write_cumulative_plot(dir / "figure3_translation.png", h.translation_m, "translation error (m)", scene.name());
-    write_cumulative_plot(dir / "figure3_rotation.png", h.rotation_deg, "rotation error (deg)", scene.name());
-    write_histogram_plot(dir / "figure4_coordinate_error.png", run.coordinate_errors_m, 0.5, 50,
-                         "scene coordinate error (m)", scene.name());
+    const fs::path dir = args.get("report");
+    write_evaluation_figures(dir, scene, run);
     std::printf("wrote %s/{figure3_translation,figure3_rotation,figure4_coordinate_error}.png\n", dir.c_str());
   }
   return 0;

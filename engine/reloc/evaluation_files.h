@@ -1,0 +1,21 @@
+// The files of a model's evaluation on a scene's test split, written by `scr eval --out DIR --report DIR` and by
+// each scene of `scr bench scenes` (one function, so the two cannot differ; eval/scenes_table.h reads them
+// back).
+#pragma once
+
+#include "core/fs.h"
+#include "data/scene.h"
+#include "reloc/relocalizer.h"
+
+namespace scr {
+
+// <dir>/frames.csv (eval/report.h), coordinates.csv (per frame: median coordinate error, inliers of the estimate
+// and of the ground-truth pose), summary.txt (the table), summary.json (the summary, the coordinate accuracy of
+// Table 4, the median coordinate error) and poses.txt (cam_from_world of each solved frame, the pseudo-GT
+// evaluation format). Each file is written atomically.
+void write_evaluation_files(const fs::path& dir, const Scene& scene, const EvaluationRun& run);
+// <dir>/figure3_translation.png and figure3_rotation.png (cumulative errors, Figure 3) and
+// figure4_coordinate_error.png (the coordinate error histogram, Figure 4).
+void write_evaluation_figures(const fs::path& dir, const Scene& scene, const EvaluationRun& run);
+
+}  // namespace scr
