@@ -3,13 +3,17 @@
 # touched and apt is not called at all when nothing is missing.
 #   scripts/install-deps.sh          everything (engine, scr, scr-studio, tests)
 #   scripts/install-deps.sh --no-gui without GLFW / ImGui / Xvfb (servers)
+#   scripts/install-deps.sh --slurm  also Slurm and munge, for the test of `scr bench scenes --slurm` on a
+#                                    one-node cluster (scripts/slurm-local.sh; CI's .ci/run asks for them)
 set -euo pipefail
 
 gui=1
+slurm=0
 for arg in "$@"; do
   case "$arg" in
     --no-gui) gui=0 ;;
-    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
+    --slurm) slurm=1 ;;
+    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
     *) echo "install-deps.sh: unknown argument '$arg'" >&2; exit 2 ;;
   esac
 done
@@ -20,6 +24,11 @@ pkgs=(build-essential cmake pkg-config ccache git clang-format
 # reference libblas and training is ~10x slower (docs/training.md).
 if [ "$gui" = 1 ]; then
   pkgs+=(libglfw3-dev libimgui-dev libgl-dev libgl1-mesa-dri xvfb xauth)
+fi
+if [ "$slurm" = 1 ]; then
+  # slurmctld, slurmd and the client commands (sbatch, squeue), munge for their authentication. Installing
+  # them starts no daemon here (scripts/slurm-local.sh starts its own and stops them).
+  pkgs+=(slurm-wlm munge)
 fi
 
 missing=()

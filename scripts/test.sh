@@ -5,12 +5,17 @@
 # (scripts/gpu/check-on-cpu.sh: it builds and tests again in build-gpu-check/ against the Debian packages the
 # GPU machine gets; SCR_SKIP_GPU_CHECK=1 leaves it out).
 # Real 7-Scenes test frames are used when SCR_TEST_DATA points at them (CI: ../shared/data); otherwise
-# those tests skip with a message. GUI tests run scr-studio under Xvfb.
+# those tests skip with a message. GUI tests run scr-studio under Xvfb. The Slurm job-array test
+# (bench_scenes.slurm_*: a one-node Slurm started and stopped by scripts/slurm-local.sh) runs on its own after
+# the others, verbosely, so the log shows the cluster, the tasks' states and the table; it skips where Slurm
+# cannot start (scripts/install-deps.sh --slurm installs it) unless SCR_REQUIRE_SLURM=1 (CI).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SCR_BUILD_DIR:-$root/build}"
 "$root/scripts/build.sh" "$@"
-(cd "$build" && ctest --output-on-failure -j"${SCR_JOBS:-2}")
+(cd "$build" && ctest --output-on-failure -j"${SCR_JOBS:-2}" -E '^bench_scenes\.slurm_')
+echo "== the Slurm job array on a one-node cluster (scripts/slurm-local.sh)"
+(cd "$build" && ctest --output-on-failure -V -R '^bench_scenes\.slurm_')
 if [ "${SCR_SKIP_SANITIZE:-0}" = 1 ]; then
   echo "test.sh: SCR_SKIP_SANITIZE=1: the ASan + UBSan run (scripts/sanitize.sh) left out" >&2
 else
