@@ -236,8 +236,19 @@ SlurmOptions slurm_options_from(const Args& args) {
 void wait_for_job(const std::string& job, const SlurmOptions& o) {
   std::string shown;
   const auto t0 = Clock::now();
+  int failures = 0;
   while (!stop_signalled()) {
-    const std::vector<SlurmTaskState> tasks = query_slurm_job(job);
+    std::vector<SlurmTaskState> tasks;
+    try {
+      tasks = query_slurm_job(job);
+      failures = 0;
+    } catch (const Error& e) {
+      // A busy controller may not answer once; three failures in a row end the waiting.
+      if (++failures >= 3) throw;
+      std::fprintf(stderr, "scr bench scenes: %s (trying again)\n", e.what());
+      std::this_thread::sleep_for(std::chrono::duration<double>(o.poll_s));
+      continue;
+    }
     const std::string now = describe_task_states(tasks);
     if (now != shown) {
       std::string detail;
@@ -368,6 +379,7 @@ int cmd_bench_scenes(int argc, char** argv) {
   std::printf("%zu scenes from %s:", plan.scenes.size(), plan.source.c_str());
   for (const SceneEntry& s : plan.scenes) std::printf(" %s", s.name.c_str());
   std::printf("\nplan: %s\n", plan_file(out).c_str());
+  std::fflush(stdout);  // before the progress on stderr
   if (args.has("slurm")) {
     if (args.has("force")) {
       // The tasks run from the plan alone: to redo every scene, its earlier results go first.

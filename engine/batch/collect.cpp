@@ -20,10 +20,12 @@ ScenesTable collect_scenes(const ScenesPlan& plan, const fs::path& out) {
     }
     std::error_code ec;
     const bool has_eval = fs::exists(o.eval / "summary.json", ec) || fs::exists(o.eval / "frames.csv", ec);
-    if (status && (status->state == "failed" || status->state == "stopped") && !has_eval) {
+    if (status && status->state == "failed" && !has_eval) {
       row.state = SceneState::kFailed;
-      row.message =
-          status->state == "stopped" ? "stopped before it finished (" + status->message + ")" : status->message;
+      row.message = status->message;
+    } else if (status && status->state == "stopped" && !has_eval) {
+      row.state = SceneState::kMissing;  // interrupted (Ctrl-C, SIGTERM), not broken
+      row.message = "stopped before it finished: " + status->message;
     } else if (has_eval) {
       try {
         SceneTableRow read = read_scene_evaluation(entry.name, o.eval);

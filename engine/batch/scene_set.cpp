@@ -4,9 +4,9 @@
 #include <cctype>
 #include <map>
 #include <regex>
-#include <sstream>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace scr {
 namespace {
@@ -46,11 +46,8 @@ void walk(const fs::path& root, const fs::path& dir, int depth, std::vector<Scen
 
 std::vector<SceneEntry> read_list(const fs::path& list) {
   std::vector<SceneEntry> out;
-  std::istringstream in(read_file_text(list));
   const fs::path base = fs::absolute(list).parent_path();
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  for (const std::string& line : text_lines(read_file_text(list))) {
     const size_t a = line.find_first_not_of(" \t");
     if (a == std::string::npos || line[a] == '#') continue;
     const size_t b = line.find_last_not_of(" \t");

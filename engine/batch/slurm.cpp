@@ -7,6 +7,7 @@
 #include "batch/process.h"
 #include "core/error.h"
 #include "core/options.h"
+#include "core/text.h"
 
 namespace scr {
 namespace {
@@ -133,12 +134,9 @@ std::string submit_slurm_script(const fs::path& script) {
 
 std::vector<SlurmTaskState> parse_squeue_output(const std::string& output) {
   std::vector<SlurmTaskState> tasks;
-  std::istringstream in(output);
-  std::string line;
   int n = 0;
-  while (std::getline(in, line)) {
+  for (const std::string& line : text_lines(output)) {
     ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
     const size_t a = line.find('|'), b = a == std::string::npos ? a : line.find('|', a + 1);
     if (b == std::string::npos || a == 0)

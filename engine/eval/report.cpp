@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace scr {
 namespace {
@@ -56,12 +57,10 @@ void write_frames_csv(const fs::path& path, const std::vector<FrameEvaluation>& 
 std::vector<FrameEvaluation> parse_frames_csv(const std::string& text, const std::string& name) {
   static const char* kHeader = "frame,success,within,rotation_deg,translation_m,inliers,time_ms,tx,ty,tz,qw,qx,qy,qz";
   std::vector<FrameEvaluation> out;
-  std::istringstream in(text);
-  std::string line;
+  const std::vector<std::string> lines = text_lines(text);
   int line_no = 0;
-  while (std::getline(in, line)) {
+  for (const std::string& line : lines) {
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::string where = name + ":" + std::to_string(line_no);
     if (line_no == 1) {
       if (line != kHeader) fail(where, std::string("not the header of a frames CSV (expected '") + kHeader + "')");
@@ -215,12 +214,9 @@ std::string format_pose_estimates(const std::vector<PoseEstimate>& estimates) {
 
 std::vector<PoseEstimate> parse_pose_estimates(const std::string& text, const std::string& name) {
   std::vector<PoseEstimate> out;
-  std::istringstream in(text);
-  std::string line;
   int line_no = 0;
-  while (std::getline(in, line)) {
+  for (const std::string& line : text_lines(text)) {
     ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     size_t first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
     PoseEstimate e;

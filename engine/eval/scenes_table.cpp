@@ -40,6 +40,10 @@ std::string fixed(double x, const char* fmt) {
   return buf;
 }
 std::string percent(double share) { return std::isfinite(share) ? fixed(100 * share, "%.1f") + " %" : "n/a"; }
+// "3.40 deg", "inf deg" (more than half the frames failed), "n/a" (no frame): a unit only beside a number.
+std::string with_unit(double x, const char* fmt, const char* unit) {
+  return std::isnan(x) ? "n/a" : fixed(x, fmt) + " " + unit;
+}
 std::string duration(double s) { return std::isfinite(s) ? format_duration(s) : ""; }
 Json number_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 Json optional_json(const std::optional<double>& x) { return x ? Json(*x) : Json(nullptr); }
@@ -196,7 +200,8 @@ std::string format_scenes_markdown(const ScenesTable& t) {
     }
     const PoseSummary& s = r.summary;
     os << s.frames << " | " << percent(s.within_share) << " (" << s.within << ") | " << paper_cell << " | "
-       << fixed(s.median_rotation_deg, "%.2f") << " deg | " << fixed(100 * s.median_translation_m, "%.1f") << " cm |";
+       << with_unit(s.median_rotation_deg, "%.2f", "deg") << " | "
+       << with_unit(100 * s.median_translation_m, "%.1f", "cm") << " |";
     for (size_t k = 0; k < cth.size(); ++k) os << " " << percent(r.coordinates.share_within(k)) << " |";
     os << " " << duration(r.train_s) << " | " << duration(r.eval_s) << " | ";
     if (!r.figure3_rotation.empty())
@@ -208,14 +213,14 @@ std::string format_scenes_markdown(const ScenesTable& t) {
   };
   os << "| **Average** (" << t.done << (t.done == 1 ? " scene" : " scenes") << ") | | "
      << percent(t.average_within_share) << " | " << paper_total(false) << " | "
-     << fixed(t.average_median_rotation_deg, "%.2f") << " deg | " << fixed(100 * t.average_median_translation_m, "%.1f")
-     << " cm |";
+     << with_unit(t.average_median_rotation_deg, "%.2f", "deg") << " | "
+     << with_unit(100 * t.average_median_translation_m, "%.1f", "cm") << " |";
   for (double s : t.average_coordinate_share) os << " " << percent(s) << " |";
   os << " | | |\n";
   const PoseSummary& c = t.complete;
   os << "| **Complete** | " << c.frames << " | " << percent(c.frames ? c.within_share : kNaN) << " (" << c.within
-     << ") | " << paper_total(true) << " | " << fixed(c.median_rotation_deg, "%.2f") << " deg | "
-     << fixed(100 * c.median_translation_m, "%.1f") << " cm |";
+     << ") | " << paper_total(true) << " | " << with_unit(c.median_rotation_deg, "%.2f", "deg") << " | "
+     << with_unit(100 * c.median_translation_m, "%.1f", "cm") << " |";
   for (size_t k = 0; k < cth.size(); ++k)
     os << " " << percent(t.complete_coordinates.compared ? t.complete_coordinates.share_within(k) : kNaN) << " |";
   os << " | | |\n";

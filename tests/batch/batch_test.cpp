@@ -267,7 +267,7 @@ TEST(batch, collect_names_failed_missing_and_corrupt_scenes_and_keeps_the_others
   const fs::path out = dir.path() / "out";
   ScenesPlan p;
   p.source = dir.path();
-  for (const char* n : {"done", "failed", "running", "never", "corrupt", "also"})
+  for (const char* n : {"done", "failed", "running", "never", "corrupt", "also", "stopped"})
     p.scenes.push_back({n, dir.path() / n});
   save_plan(out, p, false);
   write_eval(scene_outputs(out, "done").eval, 4, 2);
@@ -291,9 +291,14 @@ TEST(batch, collect_names_failed_missing_and_corrupt_scenes_and_keeps_the_others
   write_eval(scene_outputs(out, "corrupt").eval, 4, 4);
   touch(scene_outputs(out, "corrupt").eval / "frames.csv", "frame,success\n1,2\n");
   write_eval(scene_outputs(out, "also").eval, 2, 2);
+  st = SceneStatus();
+  st.scene = "stopped";
+  st.state = "stopped";
+  st.message = "stopped at step 250 of 3000; the next run resumes its checkpoint";
+  write_scene_status(scene_outputs(out, "stopped").status, st);
 
   const ScenesTable t = collect_scenes(load_plan(out), out);
-  ASSERT_EQ(t.rows.size(), 6u);
+  ASSERT_EQ(t.rows.size(), 7u);
   EXPECT_EQ(t.rows[0].state, SceneState::kDone);
   EXPECT_DOUBLE_EQ(t.rows[0].train_s, 90);
   EXPECT_EQ(t.rows[0].figure3_rotation, "scenes/done/eval/figure3_rotation.png");
@@ -309,6 +314,8 @@ TEST(batch, collect_names_failed_missing_and_corrupt_scenes_and_keeps_the_others
             std::string::npos)
       << t.rows[4].message;
   EXPECT_EQ(t.rows[5].state, SceneState::kDone);
+  EXPECT_EQ(t.rows[6].state, SceneState::kMissing);  // interrupted, not broken
+  EXPECT_EQ(t.rows[6].message, "stopped before it finished: " + st.message);
   EXPECT_EQ(t.done, 2);
   EXPECT_EQ(t.complete.frames, 6);
   EXPECT_EQ(t.complete.within, 4);
@@ -319,7 +326,7 @@ TEST(batch, collect_names_failed_missing_and_corrupt_scenes_and_keeps_the_others
   const std::string md = read_file_text(out / "table.md");
   for (const char* n : {"failed", "running", "never", "corrupt"})
     EXPECT_NE(md.find(std::string("- ") + n + ": "), std::string::npos) << n << "\n" << md;
-  EXPECT_EQ(load_json_file(out / "table.json")["scenes"].size(), 6u);
+  EXPECT_EQ(load_json_file(out / "table.json")["scenes"].size(), 7u);
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 #include "core/progress.h"
 #include "core/queue.h"
 #include "core/rng.h"
+#include "core/text.h"
 
 namespace scr {
 
@@ -151,6 +152,13 @@ TEST(core, file_reads_refuse_folders_and_bound_their_size) {
   EXPECT_NE(big.find("big.bin"), std::string::npos) << big;
   EXPECT_NE(big.find("larger than"), std::string::npos) << big;
   EXPECT_EQ(read_file_bytes(dir.path() / "big.bin", 4096).size(), 3000u);
+}
+
+TEST(core, text_lines_drop_lf_and_crlf_ends) {
+  EXPECT_EQ(text_lines("a\r\nb\n\nc"), (std::vector<std::string>{"a", "b", "", "c"}));
+  EXPECT_EQ(text_lines("x\n"), std::vector<std::string>{"x"});
+  EXPECT_TRUE(text_lines("").empty());
+  EXPECT_EQ(text_lines("a\rb\n"), std::vector<std::string>{"a\rb"});  // a lone CR inside a line stays
 }
 
 TEST(core, atomic_write_leaves_no_temporary_file) {

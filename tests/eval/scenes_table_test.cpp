@@ -132,6 +132,7 @@ TEST(eval, scenes_table_with_no_done_scene_and_mismatched_thresholds) {
   const std::string md = format_scenes_markdown(t);
   EXPECT_NE(md.find("| **Complete** | 0 | n/a (0) |"), std::string::npos) << md;
   EXPECT_EQ(md.find("nan"), std::string::npos) << md;
+  EXPECT_NE(md.find("| **Average** (0 scenes) | | n/a |  | n/a | n/a |"), std::string::npos) << md;  // no unit on n/a
   SceneTableRow other = done_row("b", 2, 1, 10, 1);
   other.coordinates.thresholds_m = {0.02, 0.10};
   EXPECT_NE(test::error_of([&] {
