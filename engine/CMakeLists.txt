@@ -8,6 +8,7 @@ add_subdirectory(export)
 add_subdirectory(eval)
 # net and train build their torch-free parts (model.json, train options, checkpoint sets) without LibTorch too.
 add_subdirectory(net)
+add_subdirectory(batch)
 if(SCR_WITH_TORCH)
   add_subdirectory(reloc)
 endif()

@@ -8,13 +8,17 @@
 # kept (a --path-include given to dpkg on the command line, which outranks the images' dpkg.cfg.d files).
 # SCR_DEPS_DRY_RUN=1 prints the apt commands instead of running them; SCR_IMGUI_BACKEND_DIR (tests) is the
 # folder looked at (default /usr/share/doc/libimgui-dev/examples/backends).
+#   scripts/install-deps.sh --slurm  also Slurm and munge, for the test of `scr bench scenes --slurm` on a
+#                                    one-node cluster (scripts/slurm-local.sh; CI's .ci/run asks for them)
 set -euo pipefail
 
 gui=1
+slurm=0
 for arg in "$@"; do
   case "$arg" in
     --no-gui) gui=0 ;;
-    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
+    --slurm) slurm=1 ;;
+    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
     *) echo "install-deps.sh: unknown argument '$arg'" >&2; exit 2 ;;
   esac
 done
@@ -27,6 +31,11 @@ pkgs=(build-essential cmake pkg-config ccache git clang-format
 if [ "$gui" = 1 ]; then
   # x11-xserver-utils: xrdb, with which a GUI test sets Xft.dpi (the monitor's scale) on its Xvfb server.
   pkgs+=(libglfw3-dev libimgui-dev libgl-dev libgl1-mesa-dri xvfb xauth x11-xserver-utils)
+fi
+if [ "$slurm" = 1 ]; then
+  # slurmctld, slurmd and the client commands (sbatch, squeue), munge for their authentication. Installing
+  # them starts no daemon here (scripts/slurm-local.sh starts its own and stops them).
+  pkgs+=(slurm-wlm munge)
 fi
 
 missing=()

@@ -24,7 +24,7 @@ std::string print(const char* fmt, double a, double b, double c, double d, doubl
 
 PosedImage posed_scene_frame(const Scene& scene, const FrameId& id, const Rigid3& world_from_cam) {
   PosedImage p;
-  p.name = id.sequence + "/" + scene.paths(id).color.filename().string();
+  p.name = scene.image_name(id);
   p.trajectory = id.sequence;
   p.timestamp = id.number;
   p.world_from_cam = world_from_cam;

@@ -1,0 +1,50 @@
+#include "reloc/evaluation_files.h"
+
+#include <cstdio>
+
+#include "eval/plots.h"
+#include "eval/report.h"
+#include "export/pose_files.h"
+
+namespace scr {
+
+std::vector<fs::path> write_evaluation_files(const fs::path& out, const Scene& scene, const EvaluationRun& run,
+                                             const PoseFormats& formats) {
+  std::vector<FrameEvaluation> poses;
+  for (const auto& f : run.frames) poses.push_back(f.pose);
+  write_frames_csv(out / "frames.csv", poses);
+  std::string coords_csv = "frame,coord_median_error_m,inliers,truth_inliers\n";
+  for (const auto& f : run.frames) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%s,%.6f,%d,%d\n", f.pose.frame.c_str(), f.coord_median_error_m, f.pose.inliers,
+                  f.truth_inliers);
+    coords_csv += line;
+  }
+  write_file_atomic(out / "coordinates.csv", coords_csv);
+  write_file_atomic(out / "summary.txt", format_summary_table({run.summary}));
+  Json j = summary_to_json(run.summary);
+  j["coordinates"] = coordinate_accuracy_to_json(run.coordinates);
+  j["median_coord_error_m"] = run.median_coord_error_m;
+  j["ground_truth"] = scene.ground_truth().to_json();
+  save_json_file(out / "summary.json", j);
+  // Estimates of the solved frames; the ground truth of every frame (TUM's <seq>.gt.txt).
+  std::vector<PosedImage> est, truth;
+  for (const auto& f : run.frames) {
+    const FrameId id = FrameId::parse(f.pose.frame);
+    truth.push_back(posed_scene_frame(scene, id, f.pose.world_from_cam_gt));
+    if (f.pose.success) est.push_back(posed_scene_frame(scene, id, f.pose.world_from_cam_est));
+  }
+  return write_pose_files(out, est, formats, truth);
+}
+
+void write_evaluation_figures(const fs::path& dir, const Scene& scene, const EvaluationRun& run) {
+  std::vector<FrameEvaluation> poses;
+  for (const auto& f : run.frames) poses.push_back(f.pose);
+  ErrorHistograms h = error_histograms(poses);
+  write_cumulative_plot(dir / "figure3_translation.png", h.translation_m, "translation error (m)", scene.name());
+  write_cumulative_plot(dir / "figure3_rotation.png", h.rotation_deg, "rotation error (deg)", scene.name());
+  write_histogram_plot(dir / "figure4_coordinate_error.png", run.coordinate_errors_m, 0.5, 50,
+                       "scene coordinate error (m)", scene.name());
+}
+
+}  // namespace scr
