@@ -69,16 +69,4 @@ double rotation_angle_between_deg(const Eigen::Matrix3d& r_a, const Eigen::Matri
   return std::atan2(s, c) * 180.0 / M_PI;
 }
 
-Eigen::Vector4d quaternion_wxyz(const Eigen::Matrix3d& rotation) {
-  Eigen::Quaterniond q(nearest_rotation(rotation));
-  q.normalize();
-  Eigen::Vector4d out(q.w(), q.x(), q.y(), q.z());
-  if (out[0] < 0) out = -out;
-  return out;
-}
-
-Eigen::Matrix3d rotation_from_quaternion_wxyz(const Eigen::Vector4d& q) {
-  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-}
-
 }  // namespace scr

@@ -43,8 +43,4 @@ Eigen::Vector3d axis_angle_from_rotation(const Eigen::Matrix3d& rotation);
 // Angle in degrees of the rotation r_a^T r_b (both taken to their nearest rotation first).
 double rotation_angle_between_deg(const Eigen::Matrix3d& r_a, const Eigen::Matrix3d& r_b);
 
-// The unit quaternion (w, x, y, z) of a rotation (taken to the nearest rotation first), with w >= 0.
-Eigen::Vector4d quaternion_wxyz(const Eigen::Matrix3d& rotation);
-Eigen::Matrix3d rotation_from_quaternion_wxyz(const Eigen::Vector4d& q);  // q need not be normalised
-
 }  // namespace scr
