@@ -33,6 +33,7 @@ void check_size(size_t size, const std::string& name) {
 struct PngWriteState {
   std::vector<uint8_t>* out = nullptr;
   char error[256] = "";
+  char warning[256] = "";  // the last one: libpng warns first with the reason for some errors
 };
 
 void png_on_error(png_structp png, png_const_charp message) {
@@ -41,7 +42,10 @@ void png_on_error(png_structp png, png_const_charp message) {
   png_longjmp(png, 1);
 }
 
-void png_on_warning(png_structp, png_const_charp) {}
+void png_on_warning(png_structp png, png_const_charp message) {
+  auto* state = static_cast<PngWriteState*>(png_get_error_ptr(png));
+  std::snprintf(state->warning, sizeof state->warning, "%s", message ? message : "");
+}
 
 void png_on_write(png_structp png, png_bytep data, png_size_t size) {
   auto* state = static_cast<PngWriteState*>(png_get_io_ptr(png));
@@ -149,7 +153,9 @@ std::vector<uint8_t> encode_png(const cv::Mat& image, int compression_level) {
   }
   const bool ok = png_encode_rows(png, info, image, compression_level, state);
   png_destroy_write_struct(&png, &info);
-  if (!ok) throw Error(std::string("encode_png: libpng: ") + state.error);
+  if (!ok)
+    throw Error(std::string("encode_png: libpng: ") + state.error +
+                (state.warning[0] ? std::string(" (") + state.warning + ")" : std::string()));
   return out;
 }
 

@@ -158,6 +158,10 @@ TEST(data, png_writer_rejects_what_it_cannot_write) {
             std::string::npos);
   EXPECT_NE(error_of([] { encode_png(cv::Mat(4, 4, CV_8UC3), 10); }).find("compression level 10"), std::string::npos);
   EXPECT_NE(error_of([] { encode_png(cv::Mat(0, 0, CV_8UC3)); }).find("empty"), std::string::npos);
+  // What libpng itself refuses (wider than its limit of 1,000,000 pixels) comes back through its error callback.
+  const std::string wide = error_of([] { encode_png(cv::Mat(1, 1000001, CV_8UC1, cv::Scalar(0))); });
+  EXPECT_NE(wide.find("encode_png: libpng: "), std::string::npos) << wide;
+  EXPECT_NE(wide.find("width"), std::string::npos) << wide;
   test::TempDir dir;
   const fs::path target = dir.path() / "no-such-folder" / "x.png";
   EXPECT_NE(error_of([&] { write_png(target, cv::Mat(2, 2, CV_8UC1, cv::Scalar(0)), 11); }).find(target.string()),
