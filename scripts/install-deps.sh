@@ -15,9 +15,12 @@ for arg in "$@"; do
 done
 
 pkgs=(build-essential cmake pkg-config ccache git clang-format
-      libtorch-dev libopenblas0-openmp libopencv-dev libeigen3-dev libgtest-dev libstb-dev nlohmann-json3-dev zlib1g-dev)
+      libtorch-dev libopenblas0-openmp libopencv-dev libeigen3-dev libgtest-dev libstb-dev nlohmann-json3-dev zlib1g-dev
+      python3-numpy)
 # libopenblas0-openmp: LibTorch's CPU convolutions (backward) call BLAS; without it Debian falls back to the
 # reference libblas and training is ~10x slower (docs/training.md).
+# python3-numpy: the export tests read the PLY and TUM files back with numpy too (docs/exports.md). Not
+# installed: python3-torch (about 160 MB with its dependencies), which net.python_reads_a_saved_model_... needs.
 if [ "$gui" = 1 ]; then
   pkgs+=(libglfw3-dev libimgui-dev libgl-dev libgl1-mesa-dri xvfb xauth)
 fi
