@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "data/pose_list.h"
 #include "core/text.h"
+#include "data/pose_list.h"
 
 namespace scr {
 namespace {
