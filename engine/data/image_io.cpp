@@ -63,12 +63,15 @@ void check_png_chunks(const uint8_t* d, size_t n, const std::string& name) {
   }
 }
 
-// stb_image 2.27 (Debian bookworm's) writes past its Huffman tables when a JPEG's DHT segment lists more than
-// 256 codes in one table (fuzzing found it; stb 2.28 checks it). The marker segments are walked here as stb
-// reads them, so that such a table is refused before stb builds it.
+// Two faults of stb_image 2.27 (Debian bookworm's) in a JPEG's Huffman tables, both found by fuzzing and both
+// checked by stb 2.28: a DHT table of more than 256 codes makes it write past the table, and a scan that
+// uses a table no DHT defined makes it decode with uninitialised memory (an index of -16706771). The marker
+// segments are walked here as stb reads them, so that either is refused before stb builds or uses the table.
 void check_jpeg_huffman_tables(const uint8_t* d, size_t n, const std::string& name) {
   auto byte = [&](size_t i) -> unsigned { return i < n ? d[i] : 0u; };  // stb reads 0 past the end
-  size_t p = 2;                                                         // after the start marker FF D8
+  bool progressive = false;
+  bool defined[2][4] = {};  // [DC, AC][table 0-3]: defined by a DHT segment so far
+  size_t p = 2;             // after the start marker FF D8
   while (p + 1 < n) {
     if (d[p] != 0xFF || d[p + 1] == 0xFF || d[p + 1] == 0x00 || d[p + 1] == 0x01 ||
         (d[p + 1] >= 0xD0 && d[p + 1] <= 0xD8)) {
@@ -78,19 +81,40 @@ void check_jpeg_huffman_tables(const uint8_t* d, size_t n, const std::string& na
     const unsigned marker = d[p + 1];
     if (marker == 0xD9) return;  // end of image
     const size_t length = byte(p + 2) << 8 | byte(p + 3);
+    if (marker == 0xC2) progressive = true;
     if (marker == 0xC4) {
       // As stbi__process_marker: tables one after another while the segment's length lasts.
       long left = static_cast<long>(length) - 2;
       size_t q = p + 4;
       while (left > 0) {
+        const unsigned kind = byte(q) >> 4, slot = byte(q) & 15;
+        if (kind > 1 || slot > 3) return;  // stb refuses the segment
         unsigned codes = 0;
         for (size_t i = 1; i <= 16; ++i) codes += byte(q + i);
         if (codes > 256)
           fail(name, "corrupt JPEG: a Huffman table (DHT) of " + std::to_string(codes) + " codes (at most 256)");
+        defined[kind][slot] = true;
         q += 17 + codes;
         left -= 17 + static_cast<long>(codes);
       }
       if (left != 0) return;  // stb refuses the segment here
+    }
+    if (marker == 0xDA) {
+      // Start of scan: Ns components, each (id, DC table << 4 | AC table), then Ss, Se, Ah << 4 | Al. A
+      // baseline scan decodes with both tables; a progressive one with the DC table in a first DC scan
+      // (Ss = 0, Ah = 0) and the AC table in an AC scan (Ss > 0) only (stbi__parse_entropy_coded_data).
+      const size_t components = byte(p + 4);
+      const unsigned first = byte(p + 5 + 2 * components), refine = byte(p + 7 + 2 * components) >> 4;
+      const bool dc = !progressive || (first == 0 && refine == 0), ac = !progressive || first > 0;
+      for (size_t c = 0; c < components; ++c) {
+        const unsigned tables = byte(p + 6 + 2 * c), dc_table = tables >> 4, ac_table = tables & 15;
+        if (dc_table > 3 || ac_table > 3) return;  // stb refuses the scan
+        if ((dc && !defined[0][dc_table]) || (ac && !defined[1][ac_table]))
+          fail(name,
+               "corrupt JPEG: a scan uses Huffman table " +
+                   (dc && !defined[0][dc_table] ? "DC " + std::to_string(dc_table) : "AC " + std::to_string(ac_table)) +
+                   ", which no DHT segment before it defines");
+      }
     }
     p += 2 + length;
   }

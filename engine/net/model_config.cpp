@@ -3,9 +3,36 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/option_fields.h"
 #include "core/options.h"
 
 namespace scr {
+namespace {
+
+// The keys of model.json's "model", read strictly (core/option_fields.h): an integer only integral and in
+// range (not 64.5, not 6.4e11, not true), a number only a number, a flag only true or false. The ranges are
+// check()'s.
+const std::vector<OptionField<ModelConfig>>& model_config_fields() {
+  using M = ModelConfig;
+  static const std::vector<OptionField<M>> fields = {
+      number_field<M>("width", "", "", 0.05, 4.0, &M::width, "channel multiplier"),
+      bool_field<M>("batch_norm", "", &M::batch_norm, "BatchNorm after each layer"),
+      int_field<M>("levels", "", "", 1, 7, &M::levels, "encoder-decoder levels"),
+      int_field<M>("input_width", "", "px", 16, 4096, &M::input_width, "network input width"),
+      int_field<M>("input_height", "", "px", 16, 4096, &M::input_height, "network input height"),
+  };
+  return fields;
+}
+
+// `key` of `j` as text ("" when absent or null); anything else is an error naming the file and the key.
+std::string text_at(const Json& j, const char* key, const std::string& where) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return "";
+  if (!it->is_string()) fail(where, std::string(key) + ": " + it->dump() + " is not text");
+  return it->get<std::string>();
+}
+
+}  // namespace
 
 Json ModelConfig::to_json() const {
   return {{"width", width},
@@ -17,17 +44,19 @@ Json ModelConfig::to_json() const {
 }
 
 ModelConfig ModelConfig::from_json(const Json& j, const std::string& where) {
+  if (!j.is_object()) fail(where, "model: must be a JSON object");
   ModelConfig c;
-  json_get(j, "width", c.width, where);
-  json_get(j, "batch_norm", c.batch_norm, where);
-  json_get(j, "levels", c.levels, where);  // models from before the option have none: 7, Table 1
-  json_get(j, "input_width", c.input_width, where);
-  json_get(j, "input_height", c.input_height, where);
-  if (j.contains("centre")) {
-    std::vector<double> v;
-    json_get(j, "centre", v, where);
-    if (v.size() != 3) fail(where, "centre must be 3 numbers");
-    c.centre = Eigen::Vector3d(v[0], v[1], v[2]);
+  // Absent keys keep their defaults (models from before `levels` have none: 7, Table 1); other keys are left
+  // to newer versions.
+  for (const OptionField<ModelConfig>& f : model_config_fields()) {
+    const auto it = j.find(f.key);
+    if (it != j.end() && !it->is_null()) f.set_json(c, *it, where + ": key '" + f.key + "'");
+  }
+  if (j.contains("centre") && !j["centre"].is_null()) {
+    const Json& v = j["centre"];
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+      fail(where, "centre must be 3 numbers, found " + v.dump());
+    c.centre = Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
   }
   try {
     c.check();
@@ -49,8 +78,11 @@ ModelFile ModelFile::from_json(const Json& j, const std::string& where) {
   if (!j.contains("model")) fail(where, "no 'model' section (not a scr model folder?)");
   ModelFile f;
   f.config = ModelConfig::from_json(j["model"], where);
-  f.precision = j.value("precision", std::string("fp32"));
-  f.init_model = j.value("init_model", std::string());
+  f.precision = text_at(j, "precision", where);
+  if (f.precision.empty()) f.precision = "fp32";  // models from before the key
+  if (f.precision != "fp32" && f.precision != "bf16")
+    fail(where, "precision '" + f.precision + "' is not fp32 or bf16");
+  f.init_model = text_at(j, "init_model", where);
   return f;
 }
 

@@ -70,7 +70,10 @@ Json CheckpointManifest::to_json() const {
 
 CheckpointManifest CheckpointManifest::from_json(const Json& json, const std::string& where) {
   if (!json.is_object()) fail(where, "not a JSON object");
-  const std::string format = json.value("format", std::string());
+  const auto found = json.find("format");
+  const std::string format = found == json.end()  ? std::string()
+                             : found->is_string() ? found->get<std::string>()
+                                                  : found->dump();
   if (format != kCheckpointFormat)
     fail(where, "format '" + format + "' is not " + kCheckpointFormat + " (written by another version of scr?)");
   CheckpointManifest m;

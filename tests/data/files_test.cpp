@@ -124,6 +124,44 @@ TEST(data, truncated_and_corrupt_images_are_errors_naming_the_file) {
             std::string::npos);
 }
 
+// Issue 18's fuzzing: stb_image decodes GIF, BMP, PSD, TGA, HDR, PIC and PNM too, and allocates what a header
+// claims; the readers take PNG (and JPEG for colour) by signature and refuse absurd sizes from the header.
+TEST(data, images_of_other_formats_or_absurd_sizes_are_refused_before_decoding) {
+  auto color_error = [](const std::vector<uint8_t>& b) {
+    return error_of([&] { decode_color_image(b.data(), b.size(), "x.color.png"); });
+  };
+  auto depth_error = [](const std::vector<uint8_t>& b) {
+    return error_of([&] { decode_depth_image(b.data(), b.size(), "x.depth.png"); });
+  };
+  const std::string gif("GIF89a\x01\x00\x01\x00\x80\x00\x00", 13);  // a 1 x 1 GIF's start
+  std::string e = color_error(std::vector<uint8_t>(gif.begin(), gif.end()));
+  EXPECT_NE(e.find("x.color.png: not a PNG or JPEG file"), std::string::npos) << e;
+  const std::vector<uint8_t> jpeg = {0xFF, 0xD8, 0xFF, 0xD9};
+  e = depth_error(jpeg);
+  EXPECT_NE(e.find("x.depth.png: not a PNG file"), std::string::npos) << e;
+  // A real 16384 x 8 PNG decodes; its header edited to claim 20000 x 8, or 9000 x 9000 (more than 8192 x 8192
+  // pixels), is refused from the header.
+  const cv::Mat wide(8, kMaxImageSide, CV_16UC1, cv::Scalar(7));
+  std::vector<uint8_t> png = encode_png(wide);
+  EXPECT_EQ(decode_depth_image(png.data(), png.size(), "wide.png").cols, kMaxImageSide);
+  auto claim = [&](uint32_t w, uint32_t h) {
+    std::vector<uint8_t> b = png;
+    for (int i = 0; i < 4; ++i) {
+      b[16 + i] = static_cast<uint8_t>(w >> (24 - 8 * i));  // IHDR width, then height (big-endian)
+      b[20 + i] = static_cast<uint8_t>(h >> (24 - 8 * i));
+    }
+    return b;
+  };
+  e = depth_error(claim(20000, 8));
+  EXPECT_NE(e.find("image of 20000 x 8 pixels: larger than 16384 pixels a side"), std::string::npos) << e;
+  e = color_error(claim(9000, 9000));
+  EXPECT_NE(e.find("image of 9000 x 9000 pixels"), std::string::npos) << e;
+  // A PNG cut inside a chunk is named as truncated before the decoder sees it.
+  png.resize(png.size() - 20);
+  e = depth_error(png);
+  EXPECT_NE(e.find("truncated PNG: chunk 'IDAT'"), std::string::npos) << e;
+}
+
 TEST(data, npy_round_trip_and_header) {
   test::TempDir dir;
   cv::Mat coords(5, 7, CV_32FC3);

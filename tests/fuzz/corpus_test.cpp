@@ -10,7 +10,11 @@
 #include "common/test_support.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "core/json_io.h"
+#include "data/image_io.h"
 #include "fuzz/fuzz_readers.h"
+#include "net/model_config.h"
+#include "train/checkpoint_set.h"
 
 namespace scr {
 namespace {
@@ -24,12 +28,6 @@ std::vector<fs::path> files_in(const fs::path& dir) {
       if (e.is_regular_file()) out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;
-}
-
-const fuzz::Reader& reader(const std::string& name) {
-  for (const fuzz::Reader& r : fuzz::readers())
-    if (name == r.name) return r;
-  throw std::logic_error("no reader " + name);
 }
 
 // "" when the reader accepts the file, the scr::Error's message when it refuses it; any other exception fails
@@ -61,12 +59,65 @@ TEST(fuzz, every_seed_and_found_input_parses_or_is_a_named_error) {
         EXPECT_EQ(e, "") << r.name << ": " << f << " (written by the project) must parse";
         ++project_written;
       }
-      if (starts_with(name, "bad-")) EXPECT_NE(e, "") << r.name << ": " << f << " must be refused";
+      if (starts_with(name, "bad-")) {
+        EXPECT_NE(e, "") << r.name << ": " << f << " must be refused";
+      }
       EXPECT_EQ(e.find("internal error"), std::string::npos) << f << ": " << e;
     }
     EXPECT_GT(project_written, 0) << r.name << ": no seed written by the project";
     for (const fs::path& f : files_in(kFuzzDir / "crashes" / r.name)) outcome(r, f);
   }
+}
+
+// What fuzzing found (docs/reliability.md#fuzzing), each through the engine function that reads that file.
+fs::path found(const std::string& reader, const std::string& file) { return kFuzzDir / "crashes" / reader / file; }
+
+bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+TEST(fuzz, found_jpeg_huffman_table_of_more_than_256_codes_is_refused_before_stb) {
+  // stb_image 2.27 wrote past its Huffman table (UBSan: index 257 out of bounds for stbi_uc[257]).
+  const fs::path f = found("image", "jpeg-dht-over-256-codes.jpg");
+  const std::string e = test::error_of([&] { read_color_image(f); });
+  EXPECT_TRUE(has(e, f.string() + ": corrupt JPEG: a Huffman table (DHT) of ")) << e;
+  EXPECT_TRUE(has(e, "codes (at most 256)")) << e;
+}
+
+TEST(fuzz, found_jpeg_scan_using_an_undefined_huffman_table_is_refused_before_stb) {
+  // A scan naming DC table 3 and AC table 2, which no DHT defines: stb decoded with uninitialised memory
+  // (UBSan: index -16706771 out of bounds for stbi_uc[257]).
+  const fs::path f = found("image", "jpeg-scan-uses-undefined-huffman-table.jpg");
+  const std::string e = test::error_of([&] { read_color_image(f); });
+  EXPECT_TRUE(has(e, f.string() + ": corrupt JPEG: a scan uses Huffman table DC 3, which no DHT segment before it "
+                                  "defines"))
+      << e;
+}
+
+TEST(fuzz, found_png_chunk_longer_than_the_file_is_refused_before_stb) {
+  // 294 bytes whose IDAT claims 1224737037 bytes: stb allocated 1.2 GB (3 s) before reading it.
+  const fs::path f = found("image", "png-idat-claims-1.2gb.png");
+  for (auto read : {read_color_image, read_depth_image}) {
+    const std::string e = test::error_of([&] { read(f); });
+    EXPECT_TRUE(has(e, f.string() + ": truncated PNG: chunk 'IDAT' of 1224737037 bytes runs past the end of the file"))
+        << e;
+  }
+}
+
+TEST(fuzz, found_model_json_int_beyond_int_is_a_named_error) {
+  // input_width 640000000000.0: a double cast to int (UBSan: outside the range of representable values).
+  const fs::path f = found("model_json", "input-width-6.4e11.json");
+  const std::string e = test::error_of([&] { read_model_file(f); });
+  EXPECT_TRUE(has(e, f.string() + ": key 'input_width': 640000000000 is out of range")) << e;
+  // The same root, made by hand: text keys of another JSON type (nlohmann's type_error before).
+  EXPECT_TRUE(has(test::error_of([&] { read_model_file(found("model_json", "by-hand-precision-number.json")); }),
+                  "precision: 5 is not text"));
+  EXPECT_TRUE(has(test::error_of([&] { read_model_file(found("model_json", "by-hand-init-model-array.json")); }),
+                  "init_model: [\"/a\"] is not text"));
+}
+
+TEST(fuzz, found_checkpoint_manifest_format_of_another_type_is_a_named_error) {
+  const fs::path f = found("train_state", "checkpoint-format-object.json");
+  const std::string e = test::error_of([&] { training::CheckpointManifest::from_json(load_json_file(f), f.string()); });
+  EXPECT_TRUE(has(e, f.string() + ": format '{}' is not scr-checkpoint-1")) << e;
 }
 
 }  // namespace

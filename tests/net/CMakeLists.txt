@@ -1,1 +1,5 @@
-scr_add_test(test_net SOURCES net_test.cpp DEPS scr::net scr_test_common ${TORCH_LIBRARIES})
+# model.json's plain data (scr::net_config): torch-free, so also without LibTorch and in the sanitizer build.
+scr_add_test(test_net_config SOURCES model_config_test.cpp DEPS scr::net_config scr_test_common)
+if(SCR_WITH_TORCH)
+  scr_add_test(test_net SOURCES net_test.cpp DEPS scr::net scr_test_common ${TORCH_LIBRARIES})
+endif()
