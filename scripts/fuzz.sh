@@ -9,7 +9,8 @@
 #     --keep   merge the new corpus entries that add coverage into tests/fuzz/corpus/ (otherwise they stay in
 #              the scratch folder $SCR_FUZZ_DIR/work/<reader>/corpus, reused by the next run)
 # A finding (crash, sanitizer report, uncaught exception other than scr::Error, input slower than
-# $SCR_FUZZ_TIMEOUT s (default 10), memory beyond $SCR_FUZZ_RSS_MB MB (default 2048)) is saved under
+# $SCR_FUZZ_TIMEOUT s (default 10), memory beyond $SCR_FUZZ_RSS_MB MB (default 2048) or one allocation beyond
+# $SCR_FUZZ_MALLOC_MB MB (default 1024)) is saved under
 # $SCR_FUZZ_DIR/work/<reader>/findings/ and the script exits 1 after the table. Extra libFuzzer flags:
 # $SCR_FUZZ_FLAGS.
 set -euo pipefail
@@ -22,7 +23,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --only) only="${2:?--only needs a list of readers}"; shift ;;
     --keep) keep=1 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *[!0-9]*|"") echo "fuzz.sh: unknown argument '$1' (SECONDS, --only LIST, --keep)" >&2; exit 2 ;;
     *) seconds="$1" ;;
   esac
@@ -34,6 +35,7 @@ if [ -n "$only" ]; then
 fi
 timeout_s="${SCR_FUZZ_TIMEOUT:-10}"
 rss_mb="${SCR_FUZZ_RSS_MB:-2048}"
+malloc_mb="${SCR_FUZZ_MALLOC_MB:-1024}"  # one allocation; the readers' largest (8192 x 8192 16-bit RGBA) is 537 MB
 
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (apt-get install clang)" >&2; exit 1; }
 "$root/scripts/install-deps.sh" --no-gui
@@ -75,7 +77,8 @@ for r in "${readers[@]}"; do
   echo "fuzz.sh: fuzz_$r for ${seconds} s (log $log)"
   set +e
   # shellcheck disable=SC2086
-  "$bin" -max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb="$rss_mb" -print_final_stats=1 \
+  "$bin" -max_total_time="$seconds" -timeout="$timeout_s" -rss_limit_mb="$rss_mb" -malloc_limit_mb="$malloc_mb" \
+    -print_final_stats=1 \
     -artifact_prefix="$work/findings/" "${dict[@]}" ${SCR_FUZZ_FLAGS:-} "$work/corpus" "${seeds[@]}" > "$log" 2>&1
   rc=$?
   set -e

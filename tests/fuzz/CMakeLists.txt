@@ -15,6 +15,10 @@ if(SCR_BUILD_FUZZ)
     set_target_properties(fuzz_${reader} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
     list(APPEND SCR_FUZZ_TARGETS fuzz_${reader})
   endforeach()
+  # The JSON readers get a structure-aware mutator beside libFuzzer's own (json_mutator.cpp).
+  foreach(reader scene_config model_json train_state)
+    target_sources(fuzz_${reader} PRIVATE json_mutator.cpp)
+  endforeach()
   add_custom_target(fuzz_targets DEPENDS ${SCR_FUZZ_TARGETS})
 endif()
 

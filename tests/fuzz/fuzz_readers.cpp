@@ -23,17 +23,20 @@ using training::TrainState;
 
 std::string text_of(const uint8_t* data, size_t size) { return std::string(reinterpret_cast<const char*>(data), size); }
 
-// Runs every step whatever the others did (one input, several readers); then throws the first scr::Error.
+// Runs every step whatever the others did (one input, several readers): returns when one of them accepted
+// the input, throws the first step's scr::Error when all refused it.
 void each(std::initializer_list<std::function<void()>> steps) {
   std::optional<Error> first;
+  bool accepted = false;
   for (const auto& step : steps) {
     try {
       step();
+      accepted = true;
     } catch (const Error& e) {
       if (!first) first = e;
     }
   }
-  if (first) throw *first;
+  if (!accepted && first) throw *first;
 }
 
 // The same JSON up to rounding in the last digits (a rotation made orthonormal twice, a number printed and

@@ -21,7 +21,8 @@ void read_scene_config(const uint8_t* data, size_t size);
 // model.json (ModelFile::from_json); an accepted model config must read back from to_json.
 void read_model_json(const uint8_t* data, size_t size);
 // A checkpoint set's JSON files: the bytes as train_state.json (TrainState::from_json, then check_options
-// against the cpu preset's options) and as checkpoint.json (CheckpointManifest::from_json).
+// against the cpu preset's options) and as checkpoint.json (CheckpointManifest::from_json). Readers of two
+// kinds, as here and in read_image, accept what one of them accepts and throw the first's error otherwise.
 void read_train_state(const uint8_t* data, size_t size);
 // An image file as a colour image (decode_color_image: PNG or JPEG) and as a depth image
 // (decode_depth_image: 16-bit grey PNG).
