@@ -18,8 +18,8 @@ const std::vector<OptionField<ModelConfig>>& model_config_fields() {
       number_field<M>("width", "", "", 0.05, 4.0, &M::width, "channel multiplier"),
       bool_field<M>("batch_norm", "", &M::batch_norm, "BatchNorm after each layer"),
       int_field<M>("levels", "", "", 1, 7, &M::levels, "encoder-decoder levels"),
-      int_field<M>("input_width", "", "px", 16, 4096, &M::input_width, "network input width"),
-      int_field<M>("input_height", "", "px", 16, 4096, &M::input_height, "network input height"),
+      int_field<M>("input_width", "", "px", 16, kMaxInputSide, &M::input_width, "network input width"),
+      int_field<M>("input_height", "", "px", 16, kMaxInputSide, &M::input_height, "network input height"),
   };
   return fields;
 }

@@ -39,7 +39,7 @@ TEST(net, model_config_reads_back_what_it_writes_and_keeps_defaults) {
 TEST(net, model_json_numbers_of_the_wrong_kind_are_named_errors) {
   // Fuzzing found 6.4e11 as input_width: a double cast to int (undefined behaviour) before the range check.
   std::string e = model_error(R"({"model": {"input_width": 640000000000.0}})");
-  EXPECT_TRUE(has(e, "m.json: key 'input_width': 640000000000 is out of range (expected an integer in [16, 4096])"))
+  EXPECT_TRUE(has(e, "m.json: key 'input_width': 640000000000 is out of range (expected an integer in [16, 2048])"))
       << e;
   EXPECT_TRUE(has(model_error(R"({"model": {"levels": 1e20}})"), "key 'levels'"));
   EXPECT_TRUE(has(model_error(R"({"model": {"levels": 4.5}})"), "4.5 is out of range"));   // was 4
