@@ -18,6 +18,7 @@ add_subdirectory(cli)
 add_subdirectory(fuzz)
 add_subdirectory(net)    # torch-free cases always, the rest with LibTorch
 add_subdirectory(train)
+add_subdirectory(ui)
 if(SCR_WITH_TORCH)
   add_subdirectory(cuda)
 endif()

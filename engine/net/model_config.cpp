@@ -18,8 +18,8 @@ const std::vector<OptionField<ModelConfig>>& model_config_fields() {
       number_field<M>("width", "", "", 0.05, 4.0, &M::width, "channel multiplier"),
       bool_field<M>("batch_norm", "", &M::batch_norm, "BatchNorm after each layer"),
       int_field<M>("levels", "", "", 1, 7, &M::levels, "encoder-decoder levels"),
-      int_field<M>("input_width", "", "px", 16, 4096, &M::input_width, "network input width"),
-      int_field<M>("input_height", "", "px", 16, 4096, &M::input_height, "network input height"),
+      int_field<M>("input_width", "", "px", 16, kMaxInputSide, &M::input_width, "network input width"),
+      int_field<M>("input_height", "", "px", 16, kMaxInputSide, &M::input_height, "network input height"),
   };
   return fields;
 }
@@ -69,8 +69,10 @@ ModelConfig ModelConfig::from_json(const Json& j, const std::string& where) {
 void ModelConfig::check() const {
   check_range("width", width, 0.05, 4.0);
   check_range("levels", levels, 1, 7);
-  check_range("input_width", input_width, 16, 4096);
-  check_range("input_height", input_height, 16, 4096);
+  check_range("input_width", input_width, 16, kMaxInputSide);
+  check_range("input_height", input_height, 16, kMaxInputSide);
+  check_that(int64_t{input_width} * input_height <= kMaxInputPixels, "input_width x input_height",
+             "must be at most " + std::to_string(kMaxInputPixels) + " pixels (2048x1536)");
   check_that(centre.allFinite(), "centre", "must be finite");
 }
 

@@ -5,7 +5,7 @@
 # LibTorch too (the tests and tests/fuzz reach it there).
 scr_add_module(train_config
   SOURCES checkpoint_set.cpp train_options.cpp
-  DEPS scr::augment scr::core
+  DEPS scr::net_config scr::augment scr::core
   PRIVATE_DEPS ZLIB::ZLIB)
 if(SCR_WITH_TORCH)
   scr_add_module(train
