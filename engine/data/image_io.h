@@ -10,8 +10,9 @@
 namespace scr {
 
 // Images wider or taller than kMaxImageSide or of more than kMaxImagePixels pixels (8192 x 8192) are refused
-// from their header, before decoding: a file of a hundred bytes may claim 33554440 x 6 pixels, for which the
-// decoder would allocate 600 MB. The scene config's image sizes have the same bound a side.
+// from their header, before decoding: stb_image allocates what a header claims up to 2^30 bytes of pixels (a
+// 242-byte PNG claiming 16000 x 16000 RGBA pixels took 1.9 GB before "not enough pixels"). The scene config's
+// image sizes have the same bound a side.
 constexpr int kMaxImageSide = 16384;
 constexpr int64_t kMaxImagePixels = int64_t{1} << 26;
 
