@@ -9,7 +9,7 @@
 # SCR_DEPS_DRY_RUN=1 prints the apt commands instead of running them; SCR_IMGUI_BACKEND_DIR (tests) is the
 # folder looked at (default /usr/share/doc/libimgui-dev/examples/backends).
 #   scripts/install-deps.sh --slurm  also Slurm and munge, for the test of `scr bench scenes --slurm` on a
-#                                    one-node cluster (scripts/slurm-local.sh; CI's .ci/run asks for them)
+#                                    one-node cluster (scripts/slurm-local.sh; scripts/test.sh asks for them)
 set -euo pipefail
 
 gui=1

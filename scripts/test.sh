@@ -8,10 +8,14 @@
 # those tests skip with a message. GUI tests run scr-studio under Xvfb. The Slurm job-array test
 # (bench_scenes.slurm_*: a one-node Slurm started and stopped by scripts/slurm-local.sh) runs on its own after
 # the others, verbosely, so the log shows the cluster, the tasks' states and the table; it skips where Slurm
-# cannot start (scripts/install-deps.sh --slurm installs it) unless SCR_REQUIRE_SLURM=1 (CI).
+# cannot start unless SCR_REQUIRE_SLURM=1 (CI). Slurm and munge are installed here with the other packages
+# (scripts/install-deps.sh --slurm; installing starts no daemon).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SCR_BUILD_DIR:-$root/build}"
+gui_arg=""
+for a in "$@"; do [ "$a" = "-DSCR_BUILD_GUI=OFF" ] && gui_arg="--no-gui"; done
+"$root/scripts/install-deps.sh" --slurm $gui_arg
 "$root/scripts/build.sh" "$@"
 (cd "$build" && ctest --output-on-failure -j"${SCR_JOBS:-2}" -E '^bench_scenes\.slurm_')
 echo "== the Slurm job array on a one-node cluster (scripts/slurm-local.sh)"

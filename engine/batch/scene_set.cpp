@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/text.h"
+#include "data/scene_layout.h"
 
 namespace scr {
 namespace {
@@ -63,8 +64,8 @@ std::vector<SceneEntry> read_list(const fs::path& list) {
 }  // namespace
 
 bool looks_like_scene(const fs::path& dir) {
+  if (has_scene_layout_files(dir)) return true;
   std::error_code ec;
-  if (fs::exists(dir / "TrainSplit.txt", ec) || fs::exists(dir / "TestSplit.txt", ec)) return true;
   static const std::regex seq(R"(seq-\d+)");
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
     if (std::regex_match(it->path().filename().string(), seq) && is_dir(it->path())) return true;
@@ -86,8 +87,9 @@ std::vector<SceneEntry> find_scenes(const fs::path& path) {
     }
     if (scenes.empty())
       fail(path.string(),
-           "no scene found (a scene is a folder holding TrainSplit.txt, TestSplit.txt or seq-NN folders, the "
-           "7-Scenes layout; up to 3 levels down; or give a list file with one scene folder per line)");
+           "no scene found (a scene is a folder holding TrainSplit.txt, TestSplit.txt or seq-NN folders (7-Scenes), "
+           "split.txt or info.txt (12-Scenes), rgb.txt, depth.txt or groundtruth.txt (TUM RGB-D); up to 3 levels "
+           "down; or give a list file with one scene folder per line)");
   } else {
     scenes = read_list(path);
     if (scenes.empty()) fail(path.string(), "the list names no scene folder (one per line; '#' starts a comment)");

@@ -1,5 +1,5 @@
-// The scenes of a scenes bench (`scr bench scenes`, issue 20): the scene folders below a root (a 7-Scenes or
-// 12-Scenes root laid out as 7-Scenes, a folder of your own buildings), or the folders a list file names.
+// The scenes of a scenes bench (`scr bench scenes`, issue 20): the scene folders below a root (a 7-Scenes,
+// 12-Scenes or TUM RGB-D root, a folder of your own buildings), or the folders a list file names.
 // Torch-free; nothing here opens a scene (a broken one fails in its own task, naming itself).
 #pragma once
 
@@ -15,8 +15,10 @@ struct SceneEntry {
   fs::path dir;      // absolute
 };
 
-// True when `dir` looks like a scene in the 7-Scenes layout: it holds TrainSplit.txt or TestSplit.txt, or a
-// folder named seq-NN (a scene that lacks its splits still counts, so that its task says what is missing).
+// True when `dir` looks like a scene: it holds a file a known layout is recognised by (data/scene_layout.h:
+// 7-Scenes' split files, 12-Scenes' split.txt / info.txt, TUM's rgb.txt / depth.txt / groundtruth.txt), or a
+// folder named seq-NN (a 7-Scenes scene that lacks its splits still counts, so that its task says what is
+// missing).
 bool looks_like_scene(const fs::path& dir);
 
 // `path` a folder: itself when it looks like a scene, else every folder below it that does (up to 3 levels

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <iterator>
 #include <regex>
 
 #include "core/error.h"
@@ -290,13 +291,28 @@ std::unique_ptr<SceneLayout> seven_scenes_layout(const fs::path& dir) { return s
 std::unique_ptr<SceneLayout> twelve_scenes_layout(const fs::path& dir) { return std::make_unique<TwelveScenes>(dir); }
 std::unique_ptr<SceneLayout> tum_layout(const fs::path& dir) { return std::make_unique<Tum>(dir); }
 
+namespace {
+
+// The files each layout is recognised by, in the order detect_scene_layout tries them.
+const char* const kSevenScenesFiles[] = {"TrainSplit.txt", "TestSplit.txt"};
+const char* const kTwelveScenesFiles[] = {"split.txt", "info.txt"};
+const char* const kTumFiles[] = {"rgb.txt", "depth.txt", "groundtruth.txt"};
+
+template <size_t N>
+bool holds_any(const fs::path& dir, const char* const (&files)[N]) {
+  return std::any_of(std::begin(files), std::end(files), [&](const char* f) { return file_exists(dir / f); });
+}
+
+}  // namespace
+
+bool has_scene_layout_files(const fs::path& dir) {
+  return holds_any(dir, kSevenScenesFiles) || holds_any(dir, kTwelveScenesFiles) || holds_any(dir, kTumFiles);
+}
+
 std::unique_ptr<SceneLayout> detect_scene_layout(const fs::path& dir) {
-  auto any = [&](std::initializer_list<const char*> files) {
-    return std::any_of(files.begin(), files.end(), [&](const char* f) { return file_exists(dir / f); });
-  };
-  if (any({"TrainSplit.txt", "TestSplit.txt"})) return seven_scenes_layout(dir);
-  if (any({"split.txt", "info.txt"})) return twelve_scenes_layout(dir);
-  if (any({"rgb.txt", "depth.txt", "groundtruth.txt"})) return tum_layout(dir);
+  if (holds_any(dir, kSevenScenesFiles)) return seven_scenes_layout(dir);
+  if (holds_any(dir, kTwelveScenesFiles)) return twelve_scenes_layout(dir);
+  if (holds_any(dir, kTumFiles)) return tum_layout(dir);
   fail(dir.string(),
        "not a scene folder of a known layout: looked for TrainSplit.txt and TestSplit.txt (7-Scenes, or a scene of "
        "`scr synth`), split.txt, info.txt and data/ (12-Scenes), rgb.txt, depth.txt and groundtruth.txt (TUM RGB-D)");

@@ -69,6 +69,10 @@ std::unique_ptr<SceneLayout> tum_layout(const fs::path& dir);
 // none of them.
 std::unique_ptr<SceneLayout> detect_scene_layout(const fs::path& dir);
 
+// True when `dir` holds one of the files detect_scene_layout looks for (it then reads as that layout, or fails
+// naming the layout's missing file). Reads no file; never throws.
+bool has_scene_layout_files(const fs::path& dir);
+
 // Lists the frames "frame-NNNNNN.color.png|.jpg" of one folder into `frames` (FrameId {sequence, N}), with the
 // colour extension `extension` (".color.png" / ".color.jpg"; set from the first frame found when empty). A number
 // of more than 9 digits is skipped with a warning. Throws scr::Error when the folder cannot be listed.

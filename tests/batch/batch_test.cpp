@@ -38,10 +38,13 @@ TEST(batch, scenes_of_a_root_nested_and_of_a_list) {
   fs::create_directories(root / "apt1" / "living" / "seq-01" / "deeper" / "seq-02");  // not below a scene
   touch(root / ".hidden" / "x" / "TrainSplit.txt");                                   // hidden folders are skipped
   touch(root / "notes" / "readme.txt", "hello");                                      // not a scene
+  touch(root / "apt2" / "bed" / "split.txt");            // 12-Scenes' own layout (split.txt, info.txt, data/)
+  touch(root / "tum" / "fr1_desk" / "groundtruth.txt");  // TUM RGB-D
   const std::vector<SceneEntry> found = find_scenes(root);
-  EXPECT_EQ(names(found), (std::vector<std::string>{"apt1-kitchen", "apt1-living", "chess"}));
-  EXPECT_TRUE(found[2].dir.is_absolute());
-  EXPECT_EQ(found[2].dir, fs::absolute(root / "chess"));
+  EXPECT_EQ(names(found),
+            (std::vector<std::string>{"apt1-kitchen", "apt1-living", "apt2-bed", "chess", "tum-fr1_desk"}));
+  EXPECT_TRUE(found[3].dir.is_absolute());
+  EXPECT_EQ(found[3].dir, fs::absolute(root / "chess"));
 
   // A root that is a scene itself.
   EXPECT_EQ(names(find_scenes(root / "chess")), std::vector<std::string>{"chess"});
