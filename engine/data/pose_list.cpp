@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "data/seven_scenes_files.h"
 #include "data/text_lines.h"
 
@@ -13,13 +14,11 @@ namespace scr {
 
 std::vector<PoseListEntry> parse_pose_list(const std::string& text, const std::string& name) {
   std::vector<PoseListEntry> out;
-  std::istringstream in(without_bom(text));
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
+  const std::vector<std::string> lines = text_lines(without_bom(text));
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    const int line_no = static_cast<int>(i) + 1;
     const std::string where = name + ":" + std::to_string(line_no);
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     const size_t first = line.find_first_not_of(" \t");
     if (first == std::string::npos || line[first] == '#') continue;
     PoseListEntry e;

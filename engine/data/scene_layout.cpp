@@ -303,6 +303,14 @@ bool holds_any(const fs::path& dir, const char* const (&files)[N]) {
   return std::any_of(std::begin(files), std::end(files), [&](const char* f) { return file_exists(dir / f); });
 }
 
+bool holds_seq_folder(const fs::path& dir) {
+  static const std::regex seq(R"(seq-\d+)");
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (std::regex_match(it->path().filename().string(), seq) && it->is_directory(ec)) return true;
+  return false;
+}
+
 }  // namespace
 
 bool has_scene_layout_files(const fs::path& dir) {
@@ -313,6 +321,10 @@ std::unique_ptr<SceneLayout> detect_scene_layout(const fs::path& dir) {
   if (holds_any(dir, kSevenScenesFiles)) return seven_scenes_layout(dir);
   if (holds_any(dir, kTwelveScenesFiles)) return twelve_scenes_layout(dir);
   if (holds_any(dir, kTumFiles)) return tum_layout(dir);
+  if (holds_seq_folder(dir))
+    fail((dir / "TrainSplit.txt").string(),
+         "split file not found (the folder holds seq-NN folders, the 7-Scenes layout, but neither TrainSplit.txt "
+         "nor TestSplit.txt: each lists its sequences, one 'sequenceN' a line)");
   fail(dir.string(),
        "not a scene folder of a known layout: looked for TrainSplit.txt and TestSplit.txt (7-Scenes, or a scene of "
        "`scr synth`), split.txt, info.txt and data/ (12-Scenes), rgb.txt, depth.txt and groundtruth.txt (TUM RGB-D)");

@@ -65,8 +65,8 @@ std::unique_ptr<SceneLayout> tum_layout(const fs::path& dir);
 
 // The layout of `dir` by the files it holds: TrainSplit.txt or TestSplit.txt (7-Scenes), split.txt or info.txt
 // (12-Scenes), rgb.txt, depth.txt or groundtruth.txt (TUM RGB-D), in this order; a missing companion file is then
-// an error of that layout naming the file. Throws scr::Error naming `dir` and every file looked for when it holds
-// none of them.
+// an error of that layout naming the file. A folder with seq-NN folders but no split file is refused naming
+// TrainSplit.txt; otherwise throws scr::Error naming `dir` and every file looked for when it holds none of them.
 std::unique_ptr<SceneLayout> detect_scene_layout(const fs::path& dir);
 
 // True when `dir` holds one of the files detect_scene_layout looks for (it then reads as that layout, or fails

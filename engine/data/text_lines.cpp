@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <sstream>
 
 #include "core/error.h"
+#include "core/text.h"
 
 namespace scr {
 
@@ -12,17 +12,13 @@ std::string without_bom(const std::string& text) {
   return text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? text.substr(3) : text;
 }
 
-std::vector<TextLine> text_lines(const std::string& text) {
+std::vector<TextLine> field_lines(const std::string& text) {
   std::vector<TextLine> out;
-  std::istringstream in(without_bom(text));
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    const size_t hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
+  const std::vector<std::string> lines = text_lines(without_bom(text));
+  for (size_t i = 0; i < lines.size(); ++i) {
+    std::string line = lines[i].substr(0, lines[i].find('#'));
     TextLine t;
-    t.number = number;
+    t.number = static_cast<int>(i) + 1;
     std::string cur;
     for (char c : line + ' ') {
       if (c == ' ' || c == '\t' || c == '\r') {

@@ -13,7 +13,8 @@ struct TextLine {
   std::vector<std::string> fields;  // at least one
 };
 
-std::vector<TextLine> text_lines(const std::string& text);
+// The lines of `text` that hold a field after comments are cut (core/text.h's text_lines splits the lines).
+std::vector<TextLine> field_lines(const std::string& text);
 // `text` without a leading UTF-8 byte order mark (EF BB BF), which some Windows editors write.
 std::string without_bom(const std::string& text);
 

@@ -13,7 +13,7 @@ namespace scr {
 
 std::vector<TumStampedFile> parse_tum_file_list(const std::string& text, const std::string& name) {
   std::vector<TumStampedFile> out;
-  for (const TextLine& l : text_lines(text)) {
+  for (const TextLine& l : field_lines(text)) {
     const std::string where = name + ":" + std::to_string(l.number);
     if (l.fields.size() != 2) fail(where, "expected 'timestamp filename'");
     out.push_back({parse_finite(l.fields[0], where, "the timestamp"), l.fields[1], l.number});
@@ -23,7 +23,7 @@ std::vector<TumStampedFile> parse_tum_file_list(const std::string& text, const s
 
 std::vector<TumPose> parse_tum_trajectory(const std::string& text, const std::string& name) {
   std::vector<TumPose> out;
-  for (const TextLine& l : text_lines(text)) {
+  for (const TextLine& l : field_lines(text)) {
     const std::string where = name + ":" + std::to_string(l.number);
     if (l.fields.size() != 8) fail(where, "expected 'timestamp tx ty tz qx qy qz qw'");
     double v[8];

@@ -16,7 +16,7 @@ TwelveScenesInfo parse_twelve_scenes_info(const std::string& text, const std::st
     int line = 0;
   };
   std::map<std::string, Value> values;
-  for (const TextLine& l : text_lines(text)) {
+  for (const TextLine& l : field_lines(text)) {
     std::string joined;
     for (const std::string& f : l.fields) joined += (joined.empty() ? "" : " ") + f;
     const size_t eq = joined.find('=');
@@ -86,7 +86,7 @@ std::vector<int> parse_twelve_scenes_split(const std::string& text, const std::s
   static const std::regex kSequence(R"(^sequence\d+$)");
   static const std::regex kFrames(R"(^\[frames=(\d{1,9})\]$)");
   std::vector<int> out;
-  for (const TextLine& l : text_lines(text)) {
+  for (const TextLine& l : field_lines(text)) {
     std::string rest;
     for (size_t i = 1; i < l.fields.size(); ++i) rest += l.fields[i];
     std::smatch m;

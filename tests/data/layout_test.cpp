@@ -297,6 +297,12 @@ TEST(data, a_folder_of_no_known_layout_names_what_was_looked_for) {
                            "12-Scenes", "rgb.txt", "depth.txt", "groundtruth.txt", "TUM RGB-D"})
     EXPECT_TRUE(has(e, part)) << part << " in: " << e;
   EXPECT_EQ(e.find("internal error"), std::string::npos);
+
+  // seq-NN folders without split files: a 7-Scenes scene missing its splits, named as such.
+  fs::create_directories(tmp.path() / "nosplits" / "seq-01");
+  const std::string s = error_of([&] { Scene::open(tmp.path() / "nosplits", no_cache()); });
+  EXPECT_TRUE(has(s, (tmp.path() / "nosplits" / "TrainSplit.txt").string() + ": split file not found")) << s;
+  EXPECT_TRUE(has(s, "seq-NN folders")) << s;
 }
 
 TEST(data, pose_files_replace_a_scenes_ground_truth) {
