@@ -242,7 +242,8 @@ std::string Scene::cache_key(const FrameId&, const FrameRecord& r, const Pinhole
   const FramePaths& p = r.paths;
   std::ostringstream key;
   key.precision(17);
-  key << "v1|" << p.depth.string() << '|' << file_stamp(p.depth) << '|' << file_stamp(p.pose) << '|'
+  // v2: pose files read with the raw inverse translation (parse_pose_text), which moves coordinates by ~1e-4 m.
+  key << "v2|" << p.depth.string() << '|' << file_stamp(p.depth) << '|' << file_stamp(p.pose) << '|'
       << file_stamp(p.intrinsics) << '|' << config_.to_json().dump() << '|' << out.width << 'x' << out.height << '|'
       << out.fx << ',' << out.fy << ',' << out.cx << ',' << out.cy << '|' << options_.pose.max_orthonormality_error;
   if (r.world_from_color) {  // an inline pose: its value is the source

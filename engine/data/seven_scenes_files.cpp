@@ -85,7 +85,13 @@ Rigid3 parse_pose_text(const std::string& raw_text, const std::string& name, con
       fail(where(t[row * 4 + 3]), buf);
     }
   }
-  return Rigid3(nearest_rotation(r), m.topRightCorner<3, 1>());
+  // The rotation made a rotation, and the translation chosen so that the pose's inverse (world-to-camera) has the
+  // raw matrix's inverse translation, -r^-1 t: so the field's DSLAM pseudo ground truth (the raw matrices times
+  // the colour-from-depth extrinsic, inverted) is reproduced to its six decimals, not only to ~1e-4 m. For an
+  // orthonormal r (synthetic scenes, files written by format_pose_text) this is t itself.
+  const Eigen::Matrix3d rotation = nearest_rotation(r);
+  const Eigen::Vector3d translation = m.topRightCorner<3, 1>();
+  return Rigid3(rotation, rotation * r.inverse() * translation);
 }
 
 Rigid3 read_pose_file(const fs::path& path, const PoseFileOptions& options) {

@@ -22,7 +22,10 @@ struct PoseFileOptions {
 constexpr double kMaxPoseTranslationM = 1e6;
 
 // Parses "16 numbers, row-major, last row 0 0 0 1" into world_from_cam: every entry finite, the rotation within
-// options' tolerance, |t| <= kMaxPoseTranslationM. `name` is used in errors ("<name>:<line>: ..." where the
+// options' tolerance, |t| <= kMaxPoseTranslationM. The rotation r is replaced by the nearest rotation R and the
+// translation t by R r^-1 t, so that cam_from_world's translation is the raw matrix inverse's (-r^-1 t), as the
+// field's DSLAM pseudo ground truth has it (docs/data.md); the camera centre moves by |t| times r's distance from
+// a rotation (7-Scenes: up to ~1e-4 m). `name` is used in errors ("<name>:<line>: ..." where the
 // problem has a line).
 Rigid3 parse_pose_text(const std::string& text, const std::string& name, const PoseFileOptions& options = {});
 Rigid3 read_pose_file(const fs::path& path, const PoseFileOptions& options = {});

@@ -26,9 +26,18 @@ TEST(data, pose_parses_tabs_and_crlf) {
       "  6.0605687e-001\t  1.9703214e-001\t  7.7053267e-001\t  7.5986093e-001\t\r\n"
       "  0.0000000e+000\t  0.0000000e+000\t  0.0000000e+000\t  1.0000000e+000\t\r\n";
   Rigid3 pose = parse_pose_text(text, "frame.pose.txt");
-  EXPECT_NEAR(pose.translation.y(), -0.34388667, 1e-12);
   EXPECT_LT(orthonormality_error(pose.rotation), 1e-12);  // projected to the nearest rotation
   EXPECT_NEAR(pose.rotation(0, 0), 0.70352107, 1e-3);
+  // The inverse keeps the raw matrix inverse's translation (as DSLAM's pseudo ground truth has it); the camera
+  // centre moves from the file's by |t| times the rotation's distance from a rotation.
+  Eigen::Matrix4d raw;
+  raw << 7.0352107e-001, 3.1905547e-001, -6.3492483e-001, -9.1287065e-001, -3.7097296e-001, 9.2696339e-001,
+      5.4754097e-002, -3.4388667e-001, 6.0605687e-001, 1.9703214e-001, 7.7053267e-001, 7.5986093e-001, 0, 0, 0, 1;
+  const Eigen::Vector3d raw_inverse_t = raw.inverse().topRightCorner<3, 1>();
+  EXPECT_LT((pose.inverse().translation - raw_inverse_t).cwiseAbs().maxCoeff(), 1e-12);
+  const Eigen::Vector3d file_t = raw.topRightCorner<3, 1>();
+  EXPECT_GT((pose.translation - file_t).norm(), 1e-6);  // this file's rotation is ~2e-4 off a rotation
+  EXPECT_LT((pose.translation - file_t).norm(), 1e-3);
   // Spaces and LF give the same.
   std::string spaces = text;
   for (char& c : spaces) c = (c == '\t') ? ' ' : c;

@@ -113,8 +113,9 @@ std::map<std::string, PoseListEntry> pgt_by_key(const fs::path& root, const std:
 // dataset's rotations (off orthonormal by ~2e-4) are made rotations. DSLAM inverts the raw product matrix: its
 // world-to-camera translations are the same product of the raw files to the file's six decimals (1e-6 m), and
 // its quaternions are that raw rotation made a rotation in some way of its own (within 1e-3 deg of the nearest
-// rotation). The project takes each pose file's rotation to the nearest rotation first (seven_scenes_files.h),
-// which moves the world-to-camera translation by up to 1e-4 m. Every frame of both sets.
+// rotation). The project takes each pose file's rotation to the nearest rotation and keeps the raw inverse's
+// translation (seven_scenes_files.h), so its world-to-camera translations are DSLAM's to the same 1e-6 m (they
+// were up to 8.9e-5 m off while the file's translation was kept instead). Every frame of both sets.
 TEST(data, real_colour_ground_truth_equals_the_dslam_pseudo_ground_truth) {
   SCR_REQUIRE_TEST_DATA(root);
   const Eigen::Matrix4d color_from_depth = kinect_color_from_depth().matrix();
@@ -148,9 +149,9 @@ TEST(data, real_colour_ground_truth_equals_the_dslam_pseudo_ground_truth) {
         "ground truth max |t| %.2g m, rotation %.2g deg\n",
         name, n, raw_m, raw_deg, ours_m, ours_deg);
     EXPECT_EQ(n, dslam.size());
-    EXPECT_LT(raw_m, 1.5e-6);  // the file's translations: 6 decimals
-    EXPECT_LT(raw_deg, 2e-3);  // two ways of making a rotation of a matrix ~2e-4 off orthonormal
-    EXPECT_LT(ours_m, 2e-4);   // the nearest-rotation step, times the camera's distance from the origin
+    EXPECT_LT(raw_m, 1.5e-6);   // the file's translations: 6 decimals
+    EXPECT_LT(raw_deg, 2e-3);   // two ways of making a rotation of a matrix ~2e-4 off orthonormal
+    EXPECT_LT(ours_m, 1.5e-6);  // as the raw matrices: the file's six decimals
     EXPECT_LT(ours_deg, 2e-3);
   }
 }
