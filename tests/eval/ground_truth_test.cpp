@@ -77,7 +77,7 @@ TEST(eval, a_perfect_estimate_in_poses_txt_scores_zero_against_dslam_and_not_aga
         s.within, s.frames);
     EXPECT_LT(worst(perfect_vs_dslam, &FrameEvaluation::translation_m), 1e-7);  // poses.txt's 9 decimals
     EXPECT_LT(worst(perfect_vs_dslam, &FrameEvaluation::rotation_deg), 1e-5);
-    EXPECT_LT(worst(dataset_vs_dslam, &FrameEvaluation::translation_m), 2e-4);
+    EXPECT_LT(worst(dataset_vs_dslam, &FrameEvaluation::translation_m), 3e-5);  // was 8.4e-5 keeping the file's t
     EXPECT_LT(worst(dataset_vs_dslam, &FrameEvaluation::rotation_deg), 2e-3);
     EXPECT_GT(s.median_translation_m, 1e-3);  // another reconstruction: millimetres to centimetres off
   }
