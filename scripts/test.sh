@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds everything (engine, scr, scr-studio, tests) and runs all tests with ctest, then checks the
 # sanitizer run (scripts/sanitize.sh: ASan + UBSan, without LibTorch and the GUI, in build-sanitize/;
-# SCR_SKIP_SANITIZE=1 leaves it out), then the GPU run's script on this CPU machine
+# SCR_SKIP_SANITIZE=1 leaves it out), then the ThreadSanitizer run of the threaded tests (scripts/tsan.sh, in
+# build-tsan/; SCR_SKIP_TSAN=1 leaves it out), then the GPU run's script on this CPU machine
 # (scripts/gpu/check-on-cpu.sh: it builds and tests again in build-gpu-check/ against the Debian packages the
 # GPU machine gets; SCR_SKIP_GPU_CHECK=1 leaves it out).
 # Real 7-Scenes test frames are used when SCR_TEST_DATA points at them (CI: ../shared/data); otherwise
@@ -25,6 +26,12 @@ if [ "${SCR_SKIP_SANITIZE:-0}" = 1 ]; then
 else
   echo "== the ASan + UBSan build without LibTorch and the GUI, and its ctest (scripts/sanitize.sh)"
   "$root/scripts/sanitize.sh"
+fi
+if [ "${SCR_SKIP_TSAN:-0}" = 1 ]; then
+  echo "test.sh: SCR_SKIP_TSAN=1: the ThreadSanitizer run (scripts/tsan.sh) left out" >&2
+else
+  echo "== the ThreadSanitizer build without LibTorch and the GUI, and its threaded tests (scripts/tsan.sh)"
+  "$root/scripts/tsan.sh"
 fi
 if [ "${SCR_SKIP_GPU_CHECK:-0}" = 1 ]; then
   echo "test.sh: SCR_SKIP_GPU_CHECK=1: the GPU run's CPU check (scripts/gpu/check-on-cpu.sh) left out" >&2

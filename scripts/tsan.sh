@@ -5,6 +5,7 @@
 # Studio's worker classes (ui/latest_worker.h, tested without the GUI in tests/ui). Any report fails the test
 # that raised it (halt_on_error). The training threads and the Studio's tool workers need LibTorch, which is
 # not built with TSan here: docs/reliability.md says what that leaves out. Extra arguments go to CMake.
+# scripts/test.sh (so CI) runs it after the ASan + UBSan run; SCR_SKIP_TSAN=1 leaves it out there.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SCR_TSAN_DIR:-$root/build-tsan}"

@@ -80,8 +80,10 @@ bool PnpProblem::is_inlier(const ScoringPose& pose, int i, float tau_px) const {
 namespace {
 
 // The scoring loop: no branch, no early exit; compiled for AVX2 as well where the CPU has it (the same IEEE
-// operations in the same order either way, so the count does not depend on the CPU).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// operations in the same order either way, so the count does not depend on the CPU). Not under ThreadSanitizer:
+// the clones' ifunc resolver runs while the dynamic loader relocates the program, before TSan's runtime is up,
+// and its instrumented entry crashes every test binary that links the solver (scripts/tsan.sh).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_THREAD__)
 __attribute__((target_clones("avx2", "default")))
 #endif
 int count_kernel(const float* m_in, const float* __restrict x, const float* __restrict y, const float* __restrict z,
