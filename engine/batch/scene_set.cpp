@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
-#include <regex>
 
 #include "core/error.h"
 #include "core/text.h"
@@ -63,14 +62,7 @@ std::vector<SceneEntry> read_list(const fs::path& list) {
 
 }  // namespace
 
-bool looks_like_scene(const fs::path& dir) {
-  if (has_scene_layout_files(dir)) return true;
-  std::error_code ec;
-  static const std::regex seq(R"(seq-\d+)");
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (std::regex_match(it->path().filename().string(), seq) && is_dir(it->path())) return true;
-  return false;
-}
+bool looks_like_scene(const fs::path& dir) { return looks_like_scene_folder(dir); }
 
 std::vector<SceneEntry> find_scenes(const fs::path& path) {
   std::error_code ec;

@@ -313,8 +313,9 @@ bool holds_seq_folder(const fs::path& dir) {
 
 }  // namespace
 
-bool has_scene_layout_files(const fs::path& dir) {
-  return holds_any(dir, kSevenScenesFiles) || holds_any(dir, kTwelveScenesFiles) || holds_any(dir, kTumFiles);
+bool looks_like_scene_folder(const fs::path& dir) {
+  return holds_any(dir, kSevenScenesFiles) || holds_any(dir, kTwelveScenesFiles) || holds_any(dir, kTumFiles) ||
+         holds_seq_folder(dir);
 }
 
 std::unique_ptr<SceneLayout> detect_scene_layout(const fs::path& dir) {

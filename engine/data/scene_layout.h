@@ -69,9 +69,10 @@ std::unique_ptr<SceneLayout> tum_layout(const fs::path& dir);
 // TrainSplit.txt; otherwise throws scr::Error naming `dir` and every file looked for when it holds none of them.
 std::unique_ptr<SceneLayout> detect_scene_layout(const fs::path& dir);
 
-// True when `dir` holds one of the files detect_scene_layout looks for (it then reads as that layout, or fails
-// naming the layout's missing file). Reads no file; never throws.
-bool has_scene_layout_files(const fs::path& dir);
+// True when detect_scene_layout takes `dir` for a scene of a known layout, or for a 7-Scenes scene that lacks
+// its split files (seq-NN folders): it then reads as that layout or fails naming the layout's missing file.
+// Reads no file; never throws.
+bool looks_like_scene_folder(const fs::path& dir);
 
 // Lists the frames "frame-NNNNNN.color.png|.jpg" of one folder into `frames` (FrameId {sequence, N}), with the
 // colour extension `extension` (".color.png" / ".color.jpg"; set from the first frame found when empty). A number
