@@ -312,7 +312,7 @@ int run_slurm(const ScenesPlan& plan, const fs::path& out, const Args& args) {
 
 int cmd_bench_scenes(int argc, char** argv) {
   Args args("bench scenes",
-            "Train and evaluate every scene of a root folder (7-Scenes, 12-Scenes in the 7-Scenes layout, your own) "
+            "Train and evaluate every scene of a root folder (7-Scenes, 12-Scenes, TUM RGB-D, your own) "
             "or of a list file, then write the paper's Table 1 over them (per scene, Average, Complete; Markdown, CSV, "
             "JSON): one scene after another here, or as a Slurm job array (--slurm). Resumable: a scene whose model "
             "and evaluation exist is not redone.");
