@@ -34,7 +34,7 @@ void walk(const fs::path& root, const fs::path& dir, int depth, std::vector<Scen
   if (ec) fail(dir.string(), "cannot list the folder (" + ec.message() + ")");
   std::sort(subs.begin(), subs.end());
   for (const fs::path& s : subs) {
-    if (looks_like_scene(s)) {
+    if (looks_like_scene_folder(s)) {
       std::string name;
       for (const fs::path& part : s.lexically_relative(root)) name += (name.empty() ? "" : "-") + part.string();
       out.push_back({safe_name(name), fs::absolute(s).lexically_normal()});
@@ -62,8 +62,6 @@ std::vector<SceneEntry> read_list(const fs::path& list) {
 
 }  // namespace
 
-bool looks_like_scene(const fs::path& dir) { return looks_like_scene_folder(dir); }
-
 std::vector<SceneEntry> find_scenes(const fs::path& path) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -71,7 +69,7 @@ std::vector<SceneEntry> find_scenes(const fs::path& path) {
   std::vector<SceneEntry> scenes;
   if (fs::is_directory(st)) {
     const fs::path root = fs::absolute(path).lexically_normal();
-    if (looks_like_scene(root)) {
+    if (looks_like_scene_folder(root)) {
       const fs::path named = root.filename().empty() ? root.parent_path() : root;
       scenes.push_back({safe_name(named.filename().string()), named});
     } else {

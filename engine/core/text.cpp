@@ -1,5 +1,7 @@
 #include "core/text.h"
 
+#include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace scr {
@@ -12,6 +14,14 @@ std::vector<std::string> text_lines(const std::string& text) {
     lines.push_back(std::move(line));
   }
   return lines;
+}
+
+std::string format_fixed(double x, const char* fmt) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, x);
+  return buf;
 }
 
 }  // namespace scr

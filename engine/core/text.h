@@ -10,4 +10,8 @@ namespace scr {
 // file (for messages) is element N - 1.
 std::vector<std::string> text_lines(const std::string& text);
 
+// `x` through the printf format `fmt` (one double conversion, e.g. "%.3f"); "nan", "inf" or "-inf" where x is
+// not finite, whatever the format.
+std::string format_fixed(double x, const char* fmt);
+
 }  // namespace scr

@@ -12,14 +12,6 @@
 namespace scr {
 namespace {
 
-std::string number(double x, const char* fmt) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, x);
-  return buf;
-}
-
 Json finite_or_null(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 }  // namespace
@@ -30,10 +22,11 @@ std::string format_frames_csv(const std::vector<FrameEvaluation>& frames) {
   for (const FrameEvaluation& f : frames) {
     Eigen::Vector4d q = quaternion_wxyz(f.world_from_cam_est.rotation);
     const Eigen::Vector3d& t = f.world_from_cam_est.translation;
-    os << f.frame << ',' << (f.success ? 1 : 0) << ',' << (f.within ? 1 : 0) << ',' << number(f.rotation_deg, "%.6f")
-       << ',' << number(f.translation_m, "%.6f") << ',' << f.inliers << ',' << number(f.time_ms, "%.4f");
-    for (int k = 0; k < 3; ++k) os << ',' << number(t[k], "%.9f");
-    for (int k = 0; k < 4; ++k) os << ',' << number(q[k], "%.9f");
+    os << f.frame << ',' << (f.success ? 1 : 0) << ',' << (f.within ? 1 : 0) << ','
+       << format_fixed(f.rotation_deg, "%.6f") << ',' << format_fixed(f.translation_m, "%.6f") << ',' << f.inliers
+       << ',' << format_fixed(f.time_ms, "%.4f");
+    for (int k = 0; k < 3; ++k) os << ',' << format_fixed(t[k], "%.9f");
+    for (int k = 0; k < 4; ++k) os << ',' << format_fixed(q[k], "%.9f");
     os << '\n';
   }
   return os.str();
@@ -106,12 +99,12 @@ std::string format_summary_table(const std::vector<PoseSummary>& summaries) {
                 within_head.c_str(), "median rot", "median trans", "median ms", "inliers");
   os << buf;
   for (const PoseSummary& s : summaries) {
-    std::string within = number(100 * s.within_share, "%.1f") + " % (" + std::to_string(s.within) + ")";
-    std::string rot = number(s.median_rotation_deg, "%.3f") + " deg";
-    std::string trans = number(100 * s.median_translation_m, "%.3f") + " cm";
+    std::string within = format_fixed(100 * s.within_share, "%.1f") + " % (" + std::to_string(s.within) + ")";
+    std::string rot = format_fixed(s.median_rotation_deg, "%.3f") + " deg";
+    std::string trans = format_fixed(100 * s.median_translation_m, "%.3f") + " cm";
     std::snprintf(buf, sizeof buf, "%-20s %7d %7d %22s %12s %12s %10s %9s\n", s.name.c_str(), s.frames, s.solved,
-                  within.c_str(), rot.c_str(), trans.c_str(), number(s.median_time_ms, "%.3f").c_str(),
-                  number(s.mean_inliers, "%.0f").c_str());
+                  within.c_str(), rot.c_str(), trans.c_str(), format_fixed(s.median_time_ms, "%.3f").c_str(),
+                  format_fixed(s.mean_inliers, "%.0f").c_str());
     os << buf;
   }
   return os.str();

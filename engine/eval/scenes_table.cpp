@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "core/option_fields.h"
 #include "core/progress.h"
+#include "core/text.h"
 #include "eval/report.h"
 
 namespace scr {
@@ -32,13 +33,7 @@ const PaperScene kPaperScenes[] = {{"chess", kNaN},   {"fire", kNaN},        {"h
                                    {"pumpkin", kNaN}, {"redkitchen", 0.604}, {"stairs", kNaN}};
 constexpr PaperTotals kPaperTotals{0.629, 0.649};
 
-std::string fixed(double x, const char* fmt) {
-  if (std::isnan(x)) return "n/a";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, x);
-  return buf;
-}
+std::string fixed(double x, const char* fmt) { return std::isnan(x) ? "n/a" : format_fixed(x, fmt); }
 std::string percent(double share) { return std::isfinite(share) ? fixed(100 * share, "%.1f") + " %" : "n/a"; }
 // "3.40 deg", "inf deg" (more than half the frames failed), "n/a" (no frame): a unit only beside a number.
 std::string with_unit(double x, const char* fmt, const char* unit) {

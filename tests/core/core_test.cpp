@@ -1,9 +1,11 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <cmath>
 
 #include <csignal>
 #include <cstdio>
@@ -165,6 +167,14 @@ TEST(core, text_lines_drop_lf_and_crlf_ends) {
   EXPECT_EQ(text_lines("x\n"), std::vector<std::string>{"x"});
   EXPECT_TRUE(text_lines("").empty());
   EXPECT_EQ(text_lines("a\rb\n"), std::vector<std::string>{"a\rb"});  // a lone CR inside a line stays
+}
+
+TEST(core, format_fixed_prints_the_format_and_names_non_finite_values) {
+  EXPECT_EQ(format_fixed(3.14159, "%.3f"), "3.142");
+  EXPECT_EQ(format_fixed(0.05, "%g"), "0.05");
+  EXPECT_EQ(format_fixed(std::nan(""), "%.1f"), "nan");
+  EXPECT_EQ(format_fixed(INFINITY, "%.1f"), "inf");
+  EXPECT_EQ(format_fixed(-INFINITY, "%.1f"), "-inf");
 }
 
 TEST(core, atomic_write_leaves_no_temporary_file) {
