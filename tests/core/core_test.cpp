@@ -5,8 +5,8 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <cmath>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 
