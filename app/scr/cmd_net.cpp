@@ -1,4 +1,5 @@
 // Network commands: scr train, scr eval, scr bench net. Built only with LibTorch (SCR_WITH_TORCH).
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -253,7 +254,8 @@ int cmd_eval(int argc, char** argv) {
 int cmd_bench_net(int argc, char** argv) {
   Args args("bench net",
             "Network timings: full-frame forward at 640x480 vs the patch network on the solver's 1600 patches (Table "
-            "3), and training throughput per preset.");
+            "3), the forward's GFLOP/s against a 2048 x 2048 matrix product's in the same precision (the forward's "
+            "time at that rate is a practical floor), and training throughput per preset.");
   args.option("device", "NAME", "cpu | cuda | auto", "auto")
       .option("threads", "N", "LibTorch intra-op threads (0 = default)", "0")
       .option("runs", "N", "timed runs per figure (after one warm-up)", "5")
@@ -281,13 +283,20 @@ int cmd_bench_net(int argc, char** argv) {
   }
   std::printf("CPU bf16 support: %s\n", cpu_features().describe().c_str());
   TimingStats patch = time_patch_forward(1600, 200, device, std::max(1, runs / 2));
-  std::printf("\n%-52s %10s %10s\n", "forward (Table 3)", "median ms", "p90 ms");
+  // The forward's work, so that each row also says its rate (GFLOP/s: two operations a multiply-add).
+  const double forward_gflop = 2.0 * static_cast<double>(coord_net_forward_macs(1.0, 640, 480)) / 1e9;
+  std::printf("full-frame CoordNet width 1 at 640x480: %.1f GFLOP a forward (convolutions)\n", forward_gflop);
+  std::printf("\n%-52s %10s %10s %10s\n", "forward (Table 3)", "median ms", "p90 ms", "GFLOP/s");
   double full_fp32_ms = 0;
+  std::vector<std::string> precisions;  // those the forward rows use, in their order
   for (const NetVariant& v : variants) {
     TimingStats full = time_full_frame_forward(1.0, 640, 480, device, runs, v);
     if (full_fp32_ms == 0) full_fp32_ms = full.median_ms;
-    std::printf("%-52s %10.1f %10.1f\n", ("full-frame CoordNet, 640x480, width 1, " + v.label()).c_str(),
-                full.median_ms, full.p90_ms);
+    if (std::find(precisions.begin(), precisions.end(), v.precision) == precisions.end())
+      precisions.push_back(v.precision);
+    const double rate = forward_gflop / (full.median_ms / 1000.0);
+    std::printf("%-52s %10.1f %10.1f %10.1f\n", ("full-frame CoordNet, 640x480, width 1, " + v.label()).c_str(),
+                full.median_ms, full.p90_ms, rate);
     rows.push_back({{"figure", "forward_full_frame_640x480"},
                     {"variant", v.label()},
                     {"precision", v.precision},
@@ -295,7 +304,9 @@ int cmd_bench_net(int argc, char** argv) {
                     {"device", device},
                     {"threads", threads},
                     {"median_ms", full.median_ms},
-                    {"p90_ms", full.p90_ms}});
+                    {"p90_ms", full.p90_ms},
+                    {"gflop", forward_gflop},
+                    {"gflop_per_s", rate}});
   }
   std::printf("%-52s %10.1f %10.1f\n", "patch network, 1600 patches of 42x42, fp32", patch.median_ms, patch.p90_ms);
   std::printf("%-52s %10.1fx\n", "full-frame speed-up (fp32)", patch.median_ms / full_fp32_ms);
@@ -304,6 +315,25 @@ int cmd_bench_net(int argc, char** argv) {
                   {"threads", threads},
                   {"median_ms", patch.median_ms},
                   {"p90_ms", patch.p90_ms}});
+  // The yardstick: a large matrix product's rate in each precision, and the forward's time at that rate
+  // (a floor for the forward in practice: convolutions seldom run faster than the densest product).
+  constexpr int kMatmulN = 2048;
+  std::printf("\n%-52s %10s %10s %10s\n", "yardstick: 2048 x 2048 matrix product", "median ms", "GFLOP/s", "fwd at it");
+  for (const std::string& precision : precisions) {
+    TimingStats m = time_matmul(kMatmulN, precision, device, runs);
+    const double rate = 2.0 * kMatmulN * kMatmulN * static_cast<double>(kMatmulN) / 1e9 / (m.median_ms / 1000.0);
+    const double forward_ms = forward_gflop / rate * 1000.0;
+    std::printf("%-52s %10.1f %10.1f %7.0f ms\n", ("matrix product, " + precision).c_str(), m.median_ms, rate,
+                forward_ms);
+    rows.push_back({{"figure", "matmul_2048"},
+                    {"precision", precision},
+                    {"device", device},
+                    {"threads", threads},
+                    {"median_ms", m.median_ms},
+                    {"gflop_per_s", rate},
+                    {"forward_full_frame_640x480_at_this_rate_ms", forward_ms}});
+  }
+  std::printf("(fwd at it: the 640x480 forward's %.1f GFLOP at the matrix product's rate)\n", forward_gflop);
   std::printf("\n%-52s %10s %10s\n", "training step (forward+backward+Adam)", "median ms", "images/s");
   for (const char* name : {"cpu", "paper"}) {
     TrainOptions o = TrainOptions::preset_options(name);

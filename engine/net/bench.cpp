@@ -107,6 +107,18 @@ TimingStats time_train_step(double width, bool batch_norm, int width_px, int hei
   });
 }
 
+int64_t coord_net_forward_macs(double width, int width_px, int height_px, int levels) {
+  return net::CoordNet(width, false, levels)->forward_macs(height_px, width_px);
+}
+
+TimingStats time_matmul(int n, const std::string& precision, const std::string& device, int runs) {
+  torch::Device d = to_device(device);
+  const auto dtype = precision == "bf16" ? torch::kBFloat16 : torch::kFloat32;
+  torch::NoGradGuard no_grad;
+  torch::Tensor a = torch::randn({n, n}).to(d, dtype), b = torch::randn({n, n}).to(d, dtype);
+  return time_runs(d, runs, [&] { torch::mm(a, b); });
+}
+
 int64_t coord_net_parameters(double width) { return net::parameter_count(*net::CoordNet(width)); }
 int64_t patch_net_parameters() { return net::parameter_count(*net::PatchNet()); }
 

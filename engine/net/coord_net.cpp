@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 namespace scr::net {
 namespace {
@@ -102,6 +104,26 @@ torch::Tensor CoordNetImpl::forward(const torch::Tensor& x) {
   // The output layer in float32 whatever the autocast state (see the class comment).
   c10::impl::ExcludeDispatchKeyGuard no_autocast(c10::autocast_dispatch_keyset);
   return coord_pred_->forward(y.to(torch::kFloat32));
+}
+
+int64_t CoordNetImpl::forward_macs(int64_t height, int64_t width) const {
+  // A stride-2 convolution with an odd kernel k and padding k / 2 gives ceil(n / 2) (as forward's comment says).
+  auto half = [](int64_t n) { return (n + 1) / 2; };
+  std::vector<std::pair<int64_t, int64_t>> level_size;  // conv{i}b's output, i = 1..levels
+  int64_t macs = 0, h = height, w = width;
+  for (size_t i = 0; i < conv_a_.size(); ++i) {
+    h = half(h), w = half(w);
+    macs += (conv_a_[i]->weight.numel() + conv_b_[i]->weight.numel()) * h * w;
+    level_size.emplace_back(h, w);
+  }
+  const int n = static_cast<int>(upconv_.size());
+  for (int j = 0; j < n; ++j) {
+    const int k = n - 1 - j;
+    macs += upconv_[j]->weight.numel() * h * w;  // its input: the level below
+    std::tie(h, w) = k >= 1 ? level_size[k - 1] : std::make_pair(height, width);
+    macs += iconv_[j]->weight.numel() * h * w;
+  }
+  return macs + coord_pred_->weight.numel() * height * width;
 }
 
 AutocastScope::AutocastScope(const torch::Device& device, bool enabled) : enabled_(enabled), cuda_(device.is_cuda()) {

@@ -36,6 +36,11 @@ class CoordNetImpl : public torch::nn::Module {
   // to the model's scene centre (the caller adds the centre).
   torch::Tensor forward(const torch::Tensor& x);
   int levels() const { return static_cast<int>(conv_a_.size()); }
+  // Multiply-adds of one forward at batch 1 and height x width, from the layers' weights and the sizes
+  // forward() gives each layer: a convolution's weights times its output pixels, a transposed convolution's
+  // times its input pixels (each input pixel meets every weight once, before the crop). Biases,
+  // BatchNorm and ELU are not counted (one operation a value each, not multiply-adds over the weights).
+  int64_t forward_macs(int64_t height, int64_t width) const;
 
   static std::vector<int> encoder_channels(double width);
   static std::vector<int> decoder_channels(double width);

@@ -9,6 +9,8 @@
 #include "net/model.h"
 #include "net/model_impl.h"
 
+#include <tuple>
+
 namespace scr {
 
 TEST(net, output_matches_input_size_for_any_size) {
@@ -340,6 +342,35 @@ TEST(net, channels_last_keeps_the_values) {
 }
 
 // Fewer levels leave the deepest layers out, keep Table 1's names and sizes for the rest and any input size.
+// The forward's multiply-adds (scr bench net's GFLOP/s): checked against a count from the weights' names at
+// sizes every level divides, where level l runs at (H / 2^l) x (W / 2^l): conv{l}a/b at level l, upconv{k}
+// on level k + 1's pixels, iconv{k} at level k, coord_pred at the input's.
+TEST(net, forward_multiply_adds_are_each_layers_weights_times_its_pixels) {
+  for (auto [width, levels, h, w] : std::vector<std::tuple<double, int, int64_t, int64_t>>{
+           {1.0, 7, 256, 384}, {0.5, 4, 48, 64}, {0.25, 5, 64, 32}}) {
+    net::CoordNet model(width, true, levels);
+    auto pixels = [&](int level) { return (h >> level) * (w >> level); };
+    int64_t expected = 0;
+    for (const auto& p : model->named_parameters()) {
+      const std::string& name = p.key();
+      if (name.size() < 7 || name.compare(name.size() - 7, 7, ".weight") != 0 || p.value().dim() != 4) continue;
+      const size_t digit = name.find_first_of("0123456789");
+      const int level = digit == std::string::npos ? 0 : name[digit] - '0';
+      const bool upconv = name.rfind("upconv", 0) == 0;
+      ASSERT_TRUE(upconv || name.rfind("conv", 0) == 0 || name.rfind("iconv", 0) == 0 ||
+                  name.rfind("coord_pred", 0) == 0)
+          << "a 4-D weight of no known layer: " << name;
+      expected += p.value().numel() * pixels(upconv ? level + 1 : level);  // upconv{k} reads level k + 1
+    }
+    EXPECT_EQ(model->forward_macs(h, w), expected) << width << " " << levels << " " << h << "x" << w;
+  }
+  // Sizes no level divides round up at each stride-2 layer: 480 rows run 240, ..., 30, 15, 8, 4 and 512 rows
+  // 256, ..., 32, 16, 8, 4, so 480 rows cost more than 480 / 512 of 512 rows' work.
+  net::CoordNet full(1.0);
+  EXPECT_GT(full->forward_macs(480, 640) * 512, full->forward_macs(512, 640) * 480);
+  std::printf("CoordNet width 1 at 640x480: %.2f G multiply-adds a forward\n", full->forward_macs(480, 640) / 1e9);
+}
+
 TEST(net, fewer_levels_leave_the_deepest_layers_out) {
   net::CoordNet full(0.5, true), five(0.5, true, 5);
   auto params = five->named_parameters();
