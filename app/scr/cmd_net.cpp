@@ -284,7 +284,10 @@ int cmd_bench_net(int argc, char** argv) {
   std::printf("CPU bf16 support: %s\n", cpu_features().describe().c_str());
   TimingStats patch = time_patch_forward(1600, 200, device, std::max(1, runs / 2));
   // The forward's work, so that each row also says its rate (GFLOP/s: two operations a multiply-add).
-  const double forward_gflop = 2.0 * static_cast<double>(coord_net_forward_macs(1.0, 640, 480)) / 1e9;
+  auto forward_gflop_at = [](int levels) {
+    return 2.0 * static_cast<double>(coord_net_forward_macs(1.0, 640, 480, levels)) / 1e9;
+  };
+  const double forward_gflop = forward_gflop_at(7);
   std::printf("full-frame CoordNet width 1 at 640x480: %.1f GFLOP a forward (convolutions)\n", forward_gflop);
   std::printf("\n%-52s %10s %10s %10s\n", "forward (Table 3)", "median ms", "p90 ms", "GFLOP/s");
   double full_fp32_ms = 0;
@@ -294,7 +297,8 @@ int cmd_bench_net(int argc, char** argv) {
     if (full_fp32_ms == 0) full_fp32_ms = full.median_ms;
     if (std::find(precisions.begin(), precisions.end(), v.precision) == precisions.end())
       precisions.push_back(v.precision);
-    const double rate = forward_gflop / (full.median_ms / 1000.0);
+    const double gflop = forward_gflop_at(v.levels);
+    const double rate = gflop / (full.median_ms / 1000.0);
     std::printf("%-52s %10.1f %10.1f %10.1f\n", ("full-frame CoordNet, 640x480, width 1, " + v.label()).c_str(),
                 full.median_ms, full.p90_ms, rate);
     rows.push_back({{"figure", "forward_full_frame_640x480"},
@@ -305,7 +309,7 @@ int cmd_bench_net(int argc, char** argv) {
                     {"threads", threads},
                     {"median_ms", full.median_ms},
                     {"p90_ms", full.p90_ms},
-                    {"gflop", forward_gflop},
+                    {"gflop", gflop},
                     {"gflop_per_s", rate}});
   }
   std::printf("%-52s %10.1f %10.1f\n", "patch network, 1600 patches of 42x42, fp32", patch.median_ms, patch.p90_ms);
@@ -334,6 +338,10 @@ int cmd_bench_net(int argc, char** argv) {
                     {"forward_full_frame_640x480_at_this_rate_ms", forward_ms}});
   }
   std::printf("(fwd at it: the 640x480 forward's %.1f GFLOP at the matrix product's rate)\n", forward_gflop);
+  if (device == "cuda")
+    std::printf(
+        "(on cuda the fp32 product is cuBLAS's full fp32, while the fp32 convolutions may run in TF32 (the\n"
+        " LibTorch line above): there the fp32 forward can beat the product's rate)\n");
   std::printf("\n%-52s %10s %10s\n", "training step (forward+backward+Adam)", "median ms", "images/s");
   for (const char* name : {"cpu", "paper"}) {
     TrainOptions o = TrainOptions::preset_options(name);

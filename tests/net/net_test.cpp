@@ -341,15 +341,20 @@ TEST(net, channels_last_keeps_the_values) {
   EXPECT_LT((a - b).abs().max().item<double>(), 1e-4 * a.abs().max().item<double>());
 }
 
-// Fewer levels leave the deepest layers out, keep Table 1's names and sizes for the rest and any input size.
-// The forward's multiply-adds (scr bench net's GFLOP/s): checked against a count from the weights' names at
-// sizes every level divides, where level l runs at (H / 2^l) x (W / 2^l): conv{l}a/b at level l, upconv{k}
-// on level k + 1's pixels, iconv{k} at level k, coord_pred at the input's.
+// The forward's multiply-adds (scr bench net's GFLOP/s), checked against a count from the weights' names:
+// level l runs at ceil(H / 2^l) x ceil(W / 2^l) (halving with rounding up, l times), conv{l}a/b at level l,
+// upconv{k} on level k + 1's pixels (a transposed layer's weights meet each input pixel once), iconv{k} at
+// level k (the upconv output cropped to it), coord_pred at the input's. Sizes that no level divides check
+// the rounding and the crops.
 TEST(net, forward_multiply_adds_are_each_layers_weights_times_its_pixels) {
-  for (auto [width, levels, h, w] : std::vector<std::tuple<double, int, int64_t, int64_t>>{
-           {1.0, 7, 256, 384}, {0.5, 4, 48, 64}, {0.25, 5, 64, 32}}) {
+  for (const auto& [width, levels, height_px, width_px] : std::vector<std::tuple<double, int, int64_t, int64_t>>{
+           {1.0, 7, 480, 640}, {1.0, 7, 256, 384}, {0.5, 4, 48, 64}, {0.25, 5, 37, 53}, {0.25, 7, 37, 53}}) {
+    const int64_t h = height_px, w = width_px;
     net::CoordNet model(width, true, levels);
-    auto pixels = [&](int level) { return (h >> level) * (w >> level); };
+    auto pixels = [h, w](int level) {
+      const int64_t d = int64_t{1} << level;
+      return ((h + d - 1) / d) * ((w + d - 1) / d);
+    };
     int64_t expected = 0;
     for (const auto& p : model->named_parameters()) {
       const std::string& name = p.key();
@@ -364,13 +369,11 @@ TEST(net, forward_multiply_adds_are_each_layers_weights_times_its_pixels) {
     }
     EXPECT_EQ(model->forward_macs(h, w), expected) << width << " " << levels << " " << h << "x" << w;
   }
-  // Sizes no level divides round up at each stride-2 layer: 480 rows run 240, ..., 30, 15, 8, 4 and 512 rows
-  // 256, ..., 32, 16, 8, 4, so 480 rows cost more than 480 / 512 of 512 rows' work.
-  net::CoordNet full(1.0);
-  EXPECT_GT(full->forward_macs(480, 640) * 512, full->forward_macs(512, 640) * 480);
-  std::printf("CoordNet width 1 at 640x480: %.2f G multiply-adds a forward\n", full->forward_macs(480, 640) / 1e9);
+  std::printf("CoordNet width 1 at 640x480: %.2f G multiply-adds a forward\n",
+              net::CoordNet(1.0)->forward_macs(480, 640) / 1e9);
 }
 
+// Fewer levels leave the deepest layers out, keep Table 1's names and sizes for the rest and any input size.
 TEST(net, fewer_levels_leave_the_deepest_layers_out) {
   net::CoordNet full(0.5, true), five(0.5, true, 5);
   auto params = five->named_parameters();
