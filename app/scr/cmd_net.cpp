@@ -297,7 +297,8 @@ int cmd_bench_net(int argc, char** argv) {
     if (full_fp32_ms == 0) full_fp32_ms = full.median_ms;
     if (std::find(precisions.begin(), precisions.end(), v.precision) == precisions.end())
       precisions.push_back(v.precision);
-    const double gflop = forward_gflop_at(v.levels);
+    // (each count builds a width-1 network, 121 MB of weights: only for levels other than Table 1's)
+    const double gflop = v.levels == 7 ? forward_gflop : forward_gflop_at(v.levels);
     const double rate = gflop / (full.median_ms / 1000.0);
     std::printf("%-52s %10.1f %10.1f %10.1f\n", ("full-frame CoordNet, 640x480, width 1, " + v.label()).c_str(),
                 full.median_ms, full.p90_ms, rate);
