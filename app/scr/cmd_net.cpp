@@ -281,6 +281,31 @@ int cmd_bench_net(int argc, char** argv) {
     if (cpu_features().bf16())
       variants.insert(variants.end(), {NetVariant{"bf16", false, 7}, NetVariant{"bf16", true, 7}});
   }
+  // The training-step rows of each preset (the cpu preset's own levels added; the paper's step only in its
+  // first and last variant on a CPU: 50 s a step on two cores), and every row's label, so that the label
+  // column fits the longest of them.
+  auto step_variants_of = [&](const TrainOptions& o, bool paper) {
+    std::vector<NetVariant> out = variants;
+    if (o.levels != 7)
+      for (const NetVariant& v : variants) out.push_back(NetVariant{v.precision, v.channels_last, o.levels});
+    if (paper && device != "cuda") out = {variants.front(), variants.back()};
+    return out;
+  };
+  auto step_label = [](const char* name, const TrainOptions& o, const NetVariant& v) {
+    char label[160];
+    std::snprintf(label, sizeof label, "%s: width %.2g%s, %dx%d, batch %d, %s", name, o.width,
+                  o.batch_norm ? " BN" : "", o.input_width, o.input_height, o.batch_size, v.label().c_str());
+    return std::string(label);
+  };
+  const std::string forward_prefix = "full-frame CoordNet, 640x480, width 1, ";
+  size_t label_width = 52;
+  for (const NetVariant& v : variants) label_width = std::max(label_width, forward_prefix.size() + v.label().size());
+  for (const char* name : {"cpu", "paper"}) {
+    const TrainOptions o = TrainOptions::preset_options(name);
+    for (const NetVariant& v : step_variants_of(o, name[0] == 'p'))
+      label_width = std::max(label_width, step_label(name, o, v).size());
+  }
+  const int lw = static_cast<int>(label_width);
   std::printf("CPU bf16 support: %s\n", cpu_features().describe().c_str());
   TimingStats patch = time_patch_forward(1600, 200, device, std::max(1, runs / 2));
   // The forward's work, so that each row also says its rate (GFLOP/s: two operations a multiply-add).
@@ -289,7 +314,7 @@ int cmd_bench_net(int argc, char** argv) {
   };
   const double forward_gflop = forward_gflop_at(7);
   std::printf("full-frame CoordNet width 1 at 640x480: %.1f GFLOP a forward (convolutions)\n", forward_gflop);
-  std::printf("\n%-52s %10s %10s %10s\n", "forward (Table 3)", "median ms", "p90 ms", "GFLOP/s");
+  std::printf("\n%-*s %10s %10s %10s\n", lw, "forward (Table 3)", "median ms", "p90 ms", "GFLOP/s");
   double full_fp32_ms = 0;
   std::vector<std::string> precisions;  // those the forward rows use, in their order
   for (const NetVariant& v : variants) {
@@ -300,8 +325,8 @@ int cmd_bench_net(int argc, char** argv) {
     // (each count builds a width-1 network, 121 MB of weights: only for levels other than Table 1's)
     const double gflop = v.levels == 7 ? forward_gflop : forward_gflop_at(v.levels);
     const double rate = gflop / (full.median_ms / 1000.0);
-    std::printf("%-52s %10.1f %10.1f %10.1f\n", ("full-frame CoordNet, 640x480, width 1, " + v.label()).c_str(),
-                full.median_ms, full.p90_ms, rate);
+    std::printf("%-*s %10.1f %10.1f %10.1f\n", lw, (forward_prefix + v.label()).c_str(), full.median_ms, full.p90_ms,
+                rate);
     rows.push_back({{"figure", "forward_full_frame_640x480"},
                     {"variant", v.label()},
                     {"precision", v.precision},
@@ -313,8 +338,8 @@ int cmd_bench_net(int argc, char** argv) {
                     {"gflop", gflop},
                     {"gflop_per_s", rate}});
   }
-  std::printf("%-52s %10.1f %10.1f\n", "patch network, 1600 patches of 42x42, fp32", patch.median_ms, patch.p90_ms);
-  std::printf("%-52s %10.1fx\n", "full-frame speed-up (fp32)", patch.median_ms / full_fp32_ms);
+  std::printf("%-*s %10.1f %10.1f\n", lw, "patch network, 1600 patches of 42x42, fp32", patch.median_ms, patch.p90_ms);
+  std::printf("%-*s %10.1fx\n", lw, "full-frame speed-up (fp32)", patch.median_ms / full_fp32_ms);
   rows.push_back({{"figure", "forward_patch_1600"},
                   {"device", device},
                   {"threads", threads},
@@ -323,12 +348,13 @@ int cmd_bench_net(int argc, char** argv) {
   // The yardstick: a large matrix product's rate in each precision, and the forward's time at that rate
   // (a floor for the forward in practice: convolutions seldom run faster than the densest product).
   constexpr int kMatmulN = 2048;
-  std::printf("\n%-52s %10s %10s %10s\n", "yardstick: 2048 x 2048 matrix product", "median ms", "GFLOP/s", "fwd at it");
+  std::printf("\n%-*s %10s %10s %10s\n", lw, "yardstick: 2048 x 2048 matrix product", "median ms", "GFLOP/s",
+              "fwd at it");
   for (const std::string& precision : precisions) {
     TimingStats m = time_matmul(kMatmulN, precision, device, runs);
     const double rate = 2.0 * kMatmulN * kMatmulN * static_cast<double>(kMatmulN) / 1e9 / (m.median_ms / 1000.0);
     const double forward_ms = forward_gflop / rate * 1000.0;
-    std::printf("%-52s %10.1f %10.1f %7.0f ms\n", ("matrix product, " + precision).c_str(), m.median_ms, rate,
+    std::printf("%-*s %10.1f %10.1f %7.0f ms\n", lw, ("matrix product, " + precision).c_str(), m.median_ms, rate,
                 forward_ms);
     rows.push_back({{"figure", "matmul_2048"},
                     {"precision", precision},
@@ -343,23 +369,16 @@ int cmd_bench_net(int argc, char** argv) {
     std::printf(
         "(on cuda the fp32 product is cuBLAS's full fp32, while the fp32 convolutions may run in TF32 (the\n"
         " LibTorch line above): there the fp32 forward can beat the product's rate)\n");
-  std::printf("\n%-52s %10s %10s\n", "training step (forward+backward+Adam)", "median ms", "images/s");
+  std::printf("\n%-*s %10s %10s\n", lw, "training step (forward+backward+Adam)", "median ms", "images/s");
   for (const char* name : {"cpu", "paper"}) {
-    TrainOptions o = TrainOptions::preset_options(name);
-    std::vector<NetVariant> step_variants = variants;
-    if (o.levels != 7)
-      for (const NetVariant& v : variants) step_variants.push_back(NetVariant{v.precision, v.channels_last, o.levels});
-    if (name[0] == 'p' && device != "cuda")
-      step_variants = {variants.front(), variants.back()};  // 50 s a step on two cores
-    for (const NetVariant& v : step_variants) {
+    const TrainOptions o = TrainOptions::preset_options(name);
+    for (const NetVariant& v : step_variants_of(o, name[0] == 'p')) {
       // One network on this command's threads: the preset's replicas are not modelled here (the trainer's
       // log gives the steps/s of a real run).
       TimingStats t = time_train_step(o.width, o.batch_norm, o.input_width, o.input_height, o.batch_size, device,
                                       std::max(1, runs / (name[0] == 'p' && device != "cuda" ? 5 : 1)), v);
-      char label[128];
-      std::snprintf(label, sizeof label, "%s: width %.2g%s, %dx%d, batch %d, %s", name, o.width,
-                    o.batch_norm ? " BN" : "", o.input_width, o.input_height, o.batch_size, v.label().c_str());
-      std::printf("%-52s %10.1f %10.1f\n", label, t.median_ms, o.batch_size * 1000.0 / t.median_ms);
+      std::printf("%-*s %10.1f %10.1f\n", lw, step_label(name, o, v).c_str(), t.median_ms,
+                  o.batch_size * 1000.0 / t.median_ms);
       rows.push_back({{"figure", std::string("train_step_") + name},
                       {"variant", v.label()},
                       {"precision", v.precision},
