@@ -27,8 +27,9 @@ def validation_rows(model_dir):
         for line in f:
             j = json.loads(line)
             if "val" in j:
-                rows.append((j["elapsed_s"] / 60.0, 100.0 * j["val"]["within_share"],
-                             100.0 * j["val"]["median_coord_error_m"], j["val"]["frames"], j["step"]))
+                rows.append({"minutes": j["elapsed_s"] / 60.0, "step": j["step"], "frames": j["val"]["frames"],
+                             "within_pct": 100.0 * j["val"]["within_share"],
+                             "median_coord_error_cm": 100.0 * j["val"]["median_coord_error_m"]})
     if not rows:
         sys.exit(f"plot-training.py: {path}: no validation lines")
     return rows
@@ -46,10 +47,10 @@ def main():
     for arg in args[1:]:
         label, model_dir = arg.split("=", 1)
         rows = validation_rows(model_dir)
-        t = [r[4] if by_steps else r[0] for r in rows]
-        frames.update(r[3] for r in rows)
-        ax_share.plot(t, [r[1] for r in rows], marker="o", ms=3, label=label)
-        ax_err.plot(t, [r[2] for r in rows], marker="o", ms=3, label=label)
+        t = [r["step" if by_steps else "minutes"] for r in rows]
+        frames.update(r["frames"] for r in rows)
+        ax_share.plot(t, [r["within_pct"] for r in rows], marker="o", ms=3, label=label)
+        ax_err.plot(t, [r["median_coord_error_cm"] for r in rows], marker="o", ms=3, label=label)
     n = "/".join(str(f) for f in sorted(frames))
     xlabel = "training steps" if by_steps else "training time (min)"
     ax_share.set(xlabel=xlabel, ylabel="% within 5 cm / 5 deg",

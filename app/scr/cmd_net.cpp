@@ -298,11 +298,11 @@ int cmd_bench_net(int argc, char** argv) {
     return std::string(label);
   };
   const std::string forward_prefix = "full-frame CoordNet, 640x480, width 1, ";
-  size_t label_width = 52;
+  size_t label_width = 52;  // the fixed labels (headers, patch, speed-up, matrix product) fit in 52
   for (const NetVariant& v : variants) label_width = std::max(label_width, forward_prefix.size() + v.label().size());
   for (const char* name : {"cpu", "paper"}) {
     const TrainOptions o = TrainOptions::preset_options(name);
-    for (const NetVariant& v : step_variants_of(o, name[0] == 'p'))
+    for (const NetVariant& v : step_variants_of(o, std::string(name) == "paper"))
       label_width = std::max(label_width, step_label(name, o, v).size());
   }
   const int lw = static_cast<int>(label_width);
@@ -372,11 +372,12 @@ int cmd_bench_net(int argc, char** argv) {
   std::printf("\n%-*s %10s %10s\n", lw, "training step (forward+backward+Adam)", "median ms", "images/s");
   for (const char* name : {"cpu", "paper"}) {
     const TrainOptions o = TrainOptions::preset_options(name);
-    for (const NetVariant& v : step_variants_of(o, name[0] == 'p')) {
+    const bool paper_on_cpu = std::string(name) == "paper" && device != "cuda";  // 50 s a step on two cores
+    for (const NetVariant& v : step_variants_of(o, std::string(name) == "paper")) {
       // One network on this command's threads: the preset's replicas are not modelled here (the trainer's
       // log gives the steps/s of a real run).
       TimingStats t = time_train_step(o.width, o.batch_norm, o.input_width, o.input_height, o.batch_size, device,
-                                      std::max(1, runs / (name[0] == 'p' && device != "cuda" ? 5 : 1)), v);
+                                      std::max(1, runs / (paper_on_cpu ? 5 : 1)), v);
       std::printf("%-*s %10.1f %10.1f\n", lw, step_label(name, o, v).c_str(), t.median_ms,
                   o.batch_size * 1000.0 / t.median_ms);
       rows.push_back({{"figure", std::string("train_step_") + name},
