@@ -58,6 +58,10 @@ TrainOptions tiny_options() {
   o.checkpoint_every = 20;
   o.workers = 2;
   o.device = "cpu";
+  // fp32 whatever the CPU: these tests are not about the precision (the preset's "auto" is bf16 on a CPU with
+  // avx512_bf16 or AMX, where the tests' fp32 bounds, such as the init model's 1e-4 m, do not hold). The
+  // bf16 tests below ask for bf16 themselves.
+  o.precision = "fp32";
   return o;
 }
 
