@@ -40,6 +40,12 @@ struct AugmentOptions {
   double translation_min_m = 0.0;  // translation length uniform in [min, max] metres (paper: 0-200 mm); [0, 10]
   double translation_max_m = 0.2;
 
+  // Photometric (not in the paper; every sample, whatever its mode, after the warp): colour jitter as real
+  // cameras' exposure and white balance vary. Each factor uniform in [1 - this, 1 + this]; [0, 1]; 0: none.
+  double brightness_max = 0.0;  // every channel times the factor
+  double contrast_max = 0.0;    // the deviation from the image's mean grey times the factor
+  double saturation_max = 0.0;  // each pixel's deviation from its own grey (channel mean) times the factor
+
   // The mix per sample; each in [0, 1], summing to 1 (within 1e-6).
   double p_2d = 0.4;
   double p_3d = 0.5;
@@ -98,14 +104,22 @@ struct Perturb3dParams {
   Rigid3 delta() const;  // cam_from_newcam
 };
 
+// Colour jitter factors (AugmentOptions' photometric ranges); 1 changes nothing.
+struct PhotometricParams {
+  double brightness = 1.0, contrast = 1.0, saturation = 1.0;
+  bool identity() const { return brightness == 1.0 && contrast == 1.0 && saturation == 1.0; }
+};
+
 // One sample's draw. Both the 2D and the 3D parameters are always drawn (fixed number of draws per seed),
-// so a seed gives the same geometry whatever the mix probabilities; only `mode`'s part is applied.
+// so a seed gives the same geometry whatever the mix probabilities; only `mode`'s part is applied. The
+// photometric factors are drawn last, so the geometry of a seed is what it was before they existed.
 struct AugmentParams {
   AugmentMode mode = AugmentMode::kOriginal;
   Affine2dParams affine;                     // applied when mode == k2d
   std::array<uint8_t, 3> fill_rgb{0, 0, 0};  // 2D: the one colour of every pixel without a source
   Perturb3dParams perturb;                   // applied when mode == k3d
   uint64_t noise_seed = 0;                   // 3D: seeds the per-pixel noise colour of unreached pixels
+  PhotometricParams photometric;             // applied to every sample
 
   Json to_json() const;  // for labels, the CLI's record and the Studio
 };
@@ -120,7 +134,8 @@ struct Reproject3dStats {
   int unreached_pixels = 0;  // output pixels no point reaches (noise colour, invalid)
 };
 
-// Draws one sample's parameters from `rng` (13 draws: mode, 4 affine, fill, 6 perturbation, noise seed).
+// Draws one sample's parameters from `rng` (16 draws: mode, 4 affine, fill, 6 perturbation, noise seed, 3
+// photometric).
 // options.check() is the caller's job (sample_augment_params does not validate).
 AugmentParams sample_augment_params(const AugmentOptions& options, Rng& rng);
 
@@ -147,8 +162,12 @@ Frame augment_2d(const Frame& sample, const Affine2dParams& params, const std::a
 Frame augment_3d(const Frame& sample, const Perturb3dParams& params, uint64_t noise_seed,
                  const AugmentOptions& options = {}, Reproject3dStats* stats = nullptr);
 
-// Applies params.mode's warp (kOriginal: a deep copy). `options` supplies the 3D re-projection details and
-// the 2D labels' subpixel_depth_ratio.
+// The colour jitter in place on a CV_8UC3 image: saturation (each pixel's deviation from its channel mean),
+// contrast (the deviation from the image's mean grey), brightness (a factor), rounded and clamped to 0-255.
+void apply_photometric(cv::Mat& color, const PhotometricParams& params);
+
+// Applies params.mode's warp (kOriginal: a deep copy), then the photometric jitter. `options` supplies the 3D
+// re-projection details and the 2D labels' subpixel_depth_ratio.
 Frame apply_augment(const Frame& sample, const AugmentParams& params, const AugmentOptions& options = {},
                     Reproject3dStats* stats = nullptr);
 
@@ -163,6 +182,21 @@ struct SampleRayCamera {
   double focal_px = 0.0;
 };
 SampleRayCamera sample_ray_camera(const Frame& augmented, const AugmentParams& params);
+
+// The labels of a network whose outputs are `stride` x `stride` blocks of the sample's pixels (an output
+// stride, the local network's 8): each output's coordinate is the point at its block's centre, the mean of the
+// four pixels around that centre where all four are valid and their distances from `eye_world` (the sample's
+// camera centre, sample_ray_camera) lie within `depth_ratio` of the nearest one (one surface: the mean of a
+// plane's four points is the plane's point at the centre); NaN elsewhere. The block centre is the output
+// pixel's centre under PinholeCamera::scaled_to, where the solver puts the output. stride 1: `coords` itself;
+// otherwise an even stride that divides both sides. coords: CV_32FC3, NaN invalid.
+cv::Mat coords_at_stride(const cv::Mat& coords, int stride, const Eigen::Vector3d& eye_world, double depth_ratio);
+// The depth ratio the training's labels and the evaluation's ground truth at a stride use: 5 %.
+inline constexpr double kStrideLabelDepthRatio = 0.05;
+// A frame's ground truth at a network's output grid: coords_at_stride of its coordinates from its camera centre.
+inline cv::Mat truth_at_stride(const Frame& frame, int stride) {
+  return coords_at_stride(frame.coords, stride, frame.world_from_cam.translation, kStrideLabelDepthRatio);
+}
 
 // The one-sample call (the Studio's preview, a training worker): check options, Rng(seed), sample, apply.
 struct AugmentResult {

@@ -58,6 +58,12 @@ const std::vector<OptionField<AugmentOptions>>& augment_option_fields() {
                       "3D: translation length uniform in [min, max]"),
       number_field<A>("translation_max_m", "", "m", 0.0, 10.0, &A::translation_max_m,
                       "3D: translation length uniform in [min, max] (paper 0.2)"),
+      number_field<A>("brightness_max", "", "", 0.0, 1.0, &A::brightness_max,
+                      "photometric: colour times a factor uniform in [1 - this, 1 + this] (0: none; not in the paper)"),
+      number_field<A>("contrast_max", "", "", 0.0, 1.0, &A::contrast_max,
+                      "photometric: deviation from the mean grey times a factor in [1 - this, 1 + this]"),
+      number_field<A>("saturation_max", "", "", 0.0, 1.0, &A::saturation_max,
+                      "photometric: each pixel's deviation from its grey times a factor in [1 - this, 1 + this]"),
       number_field<A>("p_2d", "", "", 0.0, 1.0, &A::p_2d, "share of 2D samples (the three shares sum to 1)"),
       number_field<A>("p_3d", "", "", 0.0, 1.0, &A::p_3d, "share of 3D samples"),
       number_field<A>("p_original", "", "", 0.0, 1.0, &A::p_original, "share of unchanged samples"),
@@ -146,6 +152,9 @@ Json AugmentParams::to_json() const {
                   {"translation_direction", vector_json(perturb.translation_direction)},
                   {"translation_m", perturb.translation_m}};
   j["noise_seed"] = noise_seed;
+  j["photometric"] = {{"brightness", photometric.brightness},
+                      {"contrast", photometric.contrast},
+                      {"saturation", photometric.saturation}};
   return j;
 }
 
@@ -169,6 +178,9 @@ AugmentParams sample_augment_params(const AugmentOptions& o, Rng& rng) {
   p.perturb.translation_direction = uniform_unit_vector(rng);
   p.perturb.translation_m = rng.uniform(o.translation_min_m, o.translation_max_m);
   p.noise_seed = rng.next_u64();
+  p.photometric.brightness = 1.0 + rng.uniform(-o.brightness_max, o.brightness_max);
+  p.photometric.contrast = 1.0 + rng.uniform(-o.contrast_max, o.contrast_max);
+  p.photometric.saturation = 1.0 + rng.uniform(-o.saturation_max, o.saturation_max);
   return p;
 }
 

@@ -88,11 +88,15 @@ TEST(augment, options_json_round_trip) {
   o.splat_max_radius_px = 2;
   o.splat_depth_ratio = 0.1;
   o.subpixel_depth_ratio = 0.07;
+  o.brightness_max = 0.15;
+  o.contrast_max = 0.25;
+  o.saturation_max = 0.3;
   Json j = Json::parse(o.to_json().dump());
   AugmentOptions r = AugmentOptions::from_json(j, "test.json");
   EXPECT_EQ(r.to_json(), o.to_json());
-  EXPECT_EQ(j.size(), 16u);  // every field is written
+  EXPECT_EQ(j.size(), 19u);  // every field is written
   EXPECT_DOUBLE_EQ(r.scale_min, 0.9);
+  EXPECT_DOUBLE_EQ(r.contrast_max, 0.25);
   EXPECT_DOUBLE_EQ(r.p_original, 0.5);
 
   // Missing keys keep their defaults.
