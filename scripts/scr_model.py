@@ -5,12 +5,13 @@ weights.pt is LibTorch's C++ archive (torch::serialize::OutputArchive), a TorchS
 network's parameters and buffers under the C++ layer names (conv1a.weight, bn1a.running_mean, upconv6.weight,
 ...). `torch.jit.load` reads it; `CoordNet` below is the same network (engine/net/coord_net.cpp, the paper's
 Table 1 with scr's `width`, `batch_norm` and `levels` options) as a plain torch.nn.Module whose state_dict
-has exactly those names, so `load_state_dict` takes them all (strict).
+has exactly those names, so `load_state_dict` takes them all (strict); `LocalNet` is the "local" architecture.
 
     import scr_model
     net, config = scr_model.load("MODEL_DIR")                  # eval mode, float32, CPU
     coords = scr_model.predict(net, config, rgb)               # rgb: H x W x 3 uint8 at the model's input size
-    # coords: H x W x 3 float32, world coordinates in metres (what scr's Model::predict returns)
+    # coords: H' x W' x 3 float32, world coordinates in metres (what scr's Model::predict returns; H' = H / 8
+    # for the local network)
 
 As a command: scr_model.py MODEL_DIR prints the tensors; with --input RGB.npy --out COORDS.npy it predicts
 (RGB.npy: H x W x 3, values 0..255, any dtype, at the model's input size). Needs python3-torch and
@@ -85,18 +86,54 @@ class CoordNet(nn.Module):
         return self.coord_pred(y)
 
 
+class LocalNet(nn.Module):
+    """engine/net/coord_net.h, architecture "local": output stride 8, a 60-pixel receptive field."""
+
+    def __init__(self, width=1.0, batch_norm=False):
+        super().__init__()
+        c1, c2, h = _scaled(64, width), _scaled(128, width), _scaled(256, width)
+        self.batch_norm = batch_norm
+        self.names = []
+        for name, cin, cout, stride in (("conv1", 48, c1, 1), ("conv2", c1, c1, 1), ("conv3", c1, c2, 2),
+                                        ("res1a", c2, c2, 1), ("res1b", c2, c2, 1)):
+            setattr(self, name, nn.Conv2d(cin, cout, 3, stride=stride, padding=1))
+            if batch_norm:
+                setattr(self, "bn_" + name, nn.BatchNorm2d(cout))
+            self.names.append(name)
+        self.head1 = nn.Conv2d(c2, h, 1)
+        self.head2 = nn.Conv2d(h, h, 1)
+        self.coord_pred = nn.Conv2d(h, 3, 1)
+
+    def _layer(self, name, y):
+        y = getattr(self, name)(y)
+        return getattr(self, "bn_" + name)(y) if self.batch_norm else y
+
+    def forward(self, x):
+        y = F.pixel_unshuffle(x, 4)
+        for name in ("conv1", "conv2", "conv3"):
+            y = F.relu(self._layer(name, y))
+        y = F.relu(y + self._layer("res1b", F.relu(self._layer("res1a", y))))
+        y = F.relu(self.head2(F.relu(self.head1(y))))
+        return self.coord_pred(y)
+
+
 def load(model_dir, map_location="cpu"):
-    """(net in eval mode, the "model" section of model.json: width, batch_norm, levels, input size, centre)."""
+    """(net in eval mode, the "model" section of model.json: architecture, width, batch_norm, levels, input size,
+    centre)."""
     with open(os.path.join(model_dir, "model.json")) as f:
         config = json.load(f)["model"]
-    net = CoordNet(config["width"], config["batch_norm"], config.get("levels", 7))
+    if config.get("architecture", "table1") == "local":
+        net = LocalNet(config["width"], config["batch_norm"])
+    else:
+        net = CoordNet(config["width"], config["batch_norm"], config.get("levels", 7))
     archive = torch.jit.load(os.path.join(model_dir, "weights.pt"), map_location=map_location)
     net.load_state_dict(archive.state_dict())  # strict: every name and shape must match
     return net.eval(), config
 
 
 def predict(net, config, rgb):
-    """H x W x 3 uint8 RGB at the model's input size -> H x W x 3 float32 world coordinates (metres)."""
+    """H x W x 3 uint8 RGB at the model's input size -> H' x W' x 3 float32 world coordinates (metres): the
+    input's size for table1, an eighth of it (the output stride) for local."""
     rgb = np.asarray(rgb)
     if rgb.shape != (config["input_height"], config["input_width"], 3):
         raise ValueError(f"the image is {rgb.shape}, the model takes "

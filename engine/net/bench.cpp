@@ -47,15 +47,30 @@ torch::Tensor in_format(const torch::Tensor& x, bool channels_last) {
 std::string NetVariant::label() const {
   std::string s = precision;
   if (channels_last) s += " + channels-last";
+  if (architecture == kLocal) return s + ", local";
   if (levels != 7) s += ", " + std::to_string(levels) + " levels";
   return s;
 }
+
+namespace {
+
+// The network a variant times.
+net::CoordNet make_net(double width, bool batch_norm, const NetVariant& v) {
+  ModelConfig c;
+  c.architecture = v.architecture;
+  c.width = width;
+  c.batch_norm = batch_norm;
+  c.levels = v.architecture == kLocal ? 7 : v.levels;
+  return net::CoordNet(c);
+}
+
+}  // namespace
 
 TimingStats time_full_frame_forward(double width, int width_px, int height_px, const std::string& device, int runs,
                                     const NetVariant& v) {
   torch::Device d = to_device(device);
   const bool bf16 = resolve_precision(v.precision, d.is_cuda() ? "cuda" : "cpu") == "bf16";
-  net::CoordNet model(width, false, v.levels);
+  net::CoordNet model = make_net(width, false, v);
   model->to(d);
   net::set_channels_last(*model, v.channels_last);
   model->eval();
@@ -86,14 +101,15 @@ TimingStats time_train_step(double width, bool batch_norm, int width_px, int hei
                             const std::string& device, int runs, const NetVariant& v) {
   torch::Device d = to_device(device);
   const bool bf16 = resolve_precision(v.precision, d.is_cuda() ? "cuda" : "cpu") == "bf16";
-  net::CoordNet model(width, batch_norm, v.levels);
+  net::CoordNet model = make_net(width, batch_norm, v);
   model->to(d);
   net::set_channels_last(*model, v.channels_last);
   model->train();
   torch::optim::Adam adam(model->parameters(), torch::optim::AdamOptions(1e-4));
   torch::Tensor x = in_format(torch::randn({batch, 3, height_px, width_px}).to(d), v.channels_last);
-  torch::Tensor target = torch::randn({batch, 3, height_px, width_px}).to(d);
-  torch::Tensor mask = torch::ones({batch, 1, height_px, width_px}).to(d);
+  const int s = model->output_stride();  // the target at the output's size
+  torch::Tensor target = torch::randn({batch, 3, (height_px + s - 1) / s, (width_px + s - 1) / s}).to(d);
+  torch::Tensor mask = torch::ones({batch, 1, target.size(2), target.size(3)}).to(d);
   return time_runs(d, runs, [&] {
     adam.zero_grad();
     torch::Tensor pred;
@@ -107,8 +123,11 @@ TimingStats time_train_step(double width, bool batch_norm, int width_px, int hei
   });
 }
 
-int64_t coord_net_forward_macs(double width, int width_px, int height_px, int levels) {
-  return net::CoordNet(width, false, levels)->forward_macs(height_px, width_px);
+int64_t coord_net_forward_macs(double width, int width_px, int height_px, int levels, const std::string& architecture) {
+  NetVariant v;
+  v.levels = levels;
+  v.architecture = architecture;
+  return make_net(width, false, v)->forward_macs(height_px, width_px);
 }
 
 TimingStats time_matmul(int n, const std::string& precision, const std::string& device, int runs) {

@@ -19,7 +19,8 @@ struct NetVariant {
   std::string precision = "fp32";
   bool channels_last = false;
   int levels = 7;
-  std::string label() const;  // "fp32", "bf16 + channels-last", "bf16 + channels-last, 5 levels", ...
+  std::string architecture = "table1";  // or "local" (net/model_config.h; its levels are not used)
+  std::string label() const;  // "fp32", "bf16 + channels-last", "bf16 + channels-last, 5 levels", "bf16, local", ...
 };
 
 // Forward of the full-frame CoordNet (width, width_px x height_px, batch 1) on `device`, after one warm-up.
@@ -30,9 +31,10 @@ TimingStats time_patch_forward(int patches, int chunk, const std::string& device
 // One training step (forward, masked loss, backward, Adam) of one CoordNet at batch x width_px x height_px.
 TimingStats time_train_step(double width, bool batch_norm, int width_px, int height_px, int batch,
                             const std::string& device, int runs, const NetVariant& variant = {});
-// Multiply-adds of one forward of CoordNet (width, levels) at width_px x height_px, batch 1
-// (CoordNetImpl::forward_macs): the work the forward rows' rates are computed from.
-int64_t coord_net_forward_macs(double width, int width_px, int height_px, int levels = 7);
+// Multiply-adds of one forward of CoordNet (width, levels; or the local network) at width_px x height_px,
+// batch 1 (CoordNetImpl::forward_macs): the work the forward rows' rates are computed from.
+int64_t coord_net_forward_macs(double width, int width_px, int height_px, int levels = 7,
+                               const std::string& architecture = "table1");
 // One n x n by n x n matrix product (2 n^3 floating-point operations) in `precision` ("fp32" | "bf16") on
 // `device`, after one warm-up: the densest work these cores run, the yardstick for the convolutions' rate.
 TimingStats time_matmul(int n, const std::string& precision, const std::string& device, int runs);

@@ -33,7 +33,9 @@ std::vector<int> CoordNetImpl::decoder_channels(double width) {
   return c;  // upconv6 .. upconv0
 }
 
-CoordNetImpl::CoordNetImpl(double width, bool batch_norm, int levels) {
+CoordNetImpl::CoordNetImpl(double width, bool batch_norm, int levels) { build_table1(width, batch_norm, levels); }
+
+void CoordNetImpl::build_table1(double width, bool batch_norm, int levels) {
   TORCH_CHECK(levels >= 1 && levels <= 7, "CoordNet: levels must be in [1, 7]");
   const std::vector<int> enc = encoder_channels(width), dec = decoder_channels(width);
   const int kernels[7] = {7, 5, 3, 3, 3, 3, 3};
@@ -66,7 +68,98 @@ CoordNetImpl::CoordNetImpl(double width, bool batch_norm, int levels) {
   coord_pred_ = register_module("coord_pred", conv(in, 3, 3, 1));
 }
 
+CoordNetImpl::CoordNetImpl(const ModelConfig& config) {
+  if (config.architecture != kLocal) {
+    build_table1(config.width, config.batch_norm, config.levels);
+    return;
+  }
+  local_ = true;
+  const double w = config.width;
+  const int c1 = scaled(64, w), c2 = scaled(128, w), h = scaled(256, w);
+  // name, in, out, stride: conv1 and conv2 at 1/4 of the input, conv3 to 1/8, the residual block there.
+  const std::tuple<const char*, int, int, int> layers[] = {
+      {"conv1", 48, c1, 1}, {"conv2", c1, c1, 1}, {"conv3", c1, c2, 2}, {"res1a", c2, c2, 1}, {"res1b", c2, c2, 1}};
+  for (const auto& [name, in, out, stride] : layers) {
+    local_conv_.push_back(register_module(name, conv(in, out, 3, stride)));
+    if (config.batch_norm) local_bn_.push_back(register_module(std::string("bn_") + name, torch::nn::BatchNorm2d(out)));
+  }
+  local_head_.push_back(register_module("head1", conv(c2, h, 1, 1)));
+  local_head_.push_back(register_module("head2", conv(h, h, 1, 1)));
+  coord_pred_ = register_module("coord_pred", conv(h, 3, 1, 1));
+}
+
+torch::Tensor CoordNetImpl::encode(const torch::Tensor& x) {
+  TORCH_CHECK(local_, "CoordNet::encode: the local network only");
+  TORCH_CHECK(x.size(2) % 8 == 0 && x.size(3) % 8 == 0, "CoordNet (local): the input's sides must be multiples of 8");
+  const bool bn = !local_bn_.empty();
+  auto layer = [&](size_t i, const torch::Tensor& in) {
+    torch::Tensor y = local_conv_[i]->forward(in);
+    return bn ? local_bn_[i]->forward(y) : y;
+  };
+  torch::Tensor y = torch::pixel_unshuffle(x, 4);  // B x 48 x H/4 x W/4: each 4 x 4 block's pixels as channels
+  for (size_t i = 0; i < 3; ++i) y = torch::relu(layer(i, y));
+  return torch::relu(y + layer(4, torch::relu(layer(3, y))));  // the residual block
+}
+
+torch::Tensor CoordNetImpl::forward_local(const torch::Tensor& x) {
+  torch::Tensor y = encode(x);
+  for (auto& h : local_head_) y = torch::relu(h->forward(y));
+  c10::impl::ExcludeDispatchKeyGuard no_autocast(c10::autocast_dispatch_keyset);
+  return coord_pred_->forward(y.to(torch::kFloat32));
+}
+
+torch::Tensor CoordNetImpl::head(const torch::Tensor& features) {
+  TORCH_CHECK(local_, "CoordNet::head: the local network only");
+  // A 1x1 convolution on pixels is a linear layer with the convolution's weights.
+  auto linear = [](const torch::nn::Conv2d& c, const torch::Tensor& f) {
+    return torch::linear(f, c->weight.flatten(1), c->bias);
+  };
+  torch::Tensor y = features;
+  for (auto& h : local_head_) y = torch::relu(linear(h, y));
+  c10::impl::ExcludeDispatchKeyGuard no_autocast(c10::autocast_dispatch_keyset);
+  return linear(coord_pred_, y.to(torch::kFloat32));
+}
+
+int CoordNetImpl::feature_channels() const {
+  TORCH_CHECK(local_, "CoordNet::feature_channels: the local network only");
+  return static_cast<int>(local_head_[0]->weight.size(1));
+}
+
+std::vector<torch::Tensor> CoordNetImpl::head_parameters() const {
+  std::vector<torch::Tensor> p;
+  for (const auto& h : local_head_) p.insert(p.end(), {h->weight, h->bias});
+  p.insert(p.end(), {coord_pred_->weight, coord_pred_->bias});
+  return p;
+}
+
+int CoordNetImpl::receptive_field_px() const {
+  // A layer of kernel k on a grid j input pixels apart adds (k - 1) j; a stride doubles j.
+  int rf = 1, j = 1;
+  if (local_) {
+    rf = j = 4;  // a 4 x 4 block
+    for (const auto& c : local_conv_) {
+      rf += (c->options.kernel_size()->at(0) - 1) * j;
+      j *= c->options.stride()->at(0);
+    }
+    return rf;  // the head is 1x1
+  }
+  for (size_t i = 0; i < conv_a_.size(); ++i) {
+    rf += (conv_a_[i]->options.kernel_size()->at(0) - 1) * j;
+    j *= 2;
+    rf += (conv_b_[i]->options.kernel_size()->at(0) - 1) * j;
+  }
+  // Back up the decoder: a 3x3 transposed convolution of stride 2 reads at most 2 neighbouring inputs, then
+  // its iconv (3x3) at the finer grid; coord_pred (3x3) at the input's.
+  for (size_t k = 0; k < upconv_.size(); ++k) {
+    rf += j;
+    j /= 2;
+    rf += 2 * j;
+  }
+  return rf + 2;
+}
+
 torch::Tensor CoordNetImpl::forward(const torch::Tensor& x) {
+  if (local_) return forward_local(x);
   // Stride-2 convolutions round sizes up; each upconv output is cropped to its shortcut's size (and the last
   // to the input's), so any input size works without padding (480 rows: 240, 120, 60, 30, 15, 8, 4).
   auto crop_to = [](const torch::Tensor& t, int64_t h, int64_t w) {
@@ -107,6 +200,13 @@ torch::Tensor CoordNetImpl::forward(const torch::Tensor& x) {
 }
 
 int64_t CoordNetImpl::forward_macs(int64_t height, int64_t width) const {
+  if (local_) {
+    const int64_t quarter = (height / 4) * (width / 4), eighth = (height / 8) * (width / 8);
+    int64_t macs = (local_conv_[0]->weight.numel() + local_conv_[1]->weight.numel()) * quarter;
+    for (size_t i = 2; i < local_conv_.size(); ++i) macs += local_conv_[i]->weight.numel() * eighth;
+    for (const auto& h : local_head_) macs += h->weight.numel() * eighth;
+    return macs + coord_pred_->weight.numel() * eighth;
+  }
   // A stride-2 convolution with an odd kernel k and padding k / 2 gives ceil(n / 2) (as forward's comment says).
   auto half = [](int64_t n) { return (n + 1) / 2; };
   std::vector<std::pair<int64_t, int64_t>> level_size;  // conv{i}b's output, i = 1..levels

@@ -11,6 +11,8 @@
 
 #include <vector>
 
+#include "net/model_config.h"
+
 namespace scr::net {
 
 // Encoder: conv{i}a (stride 2) and conv{i}b for i = 1..7, kernels 7,7 | 5,5 | 3,3 ..., channels
@@ -27,15 +29,39 @@ namespace scr::net {
 // Under bf16 autocast (AutocastScope) every layer runs in bf16 but coord_pred, in float32 so that the
 // coordinates are not rounded to bf16's 8 significant bits (1.6 cm steps at 2-4 m), and a stride-2 layer on
 // an input one pixel wide or high (a oneDNN 2.6 bug, coord_net.cpp).
+//
+// The local network (architecture "local", not in the paper; docs/training.md says why): the image's 4 x 4
+// pixel blocks as 48 channels (pixel unshuffle), two 3x3 convolutions of 64 channels there, a stride-2 3x3
+// convolution to 128 channels, one residual block of two 3x3 convolutions, and a per-pixel head of two 1x1
+// convolutions of 256 channels and coord_pred (1x1, 256 -> 3); channels times `width`, BatchNorm after every
+// 3x3 convolution with batch_norm, ReLU. One output per 8 x 8 input pixels (output stride 8), each seeing
+// 60 x 60 input pixels (receptive_field_px): a quarter of a 240-pixel-high image, where Table 1's every output
+// sees the whole image.
 class CoordNetImpl : public torch::nn::Module {
  public:
   // batch_norm: a BatchNorm after every convolution but coord_pred (not in the paper; an option for fast
   // training on small budgets, see docs/training.md).
   explicit CoordNetImpl(double width = 1.0, bool batch_norm = false, int levels = 7);
-  // x: B x 3 x H x W (normalised colour). Returns B x 3 x H x W float32: scene coordinates in metres relative
-  // to the model's scene centre (the caller adds the centre).
+  // Either architecture, as a model's config describes it (its input size and centre are not the module's).
+  explicit CoordNetImpl(const ModelConfig& config);
+  // x: B x 3 x H x W (normalised colour). Returns B x 3 x H' x W' float32, H' = ceil(H / output_stride()) (and W'
+  // alike): scene coordinates in metres relative to the model's scene centre (the caller adds the centre).
   torch::Tensor forward(const torch::Tensor& x);
   int levels() const { return static_cast<int>(conv_a_.size()); }
+  bool local() const { return local_; }
+  int output_stride() const { return local_ ? 8 : 1; }
+  // Input pixels along one axis that one output depends on, through the longest path (Table 1: its deepest
+  // level and back up the decoder; local: the encoder, the head being 1x1).
+  int receptive_field_px() const;
+
+  // The local network in two parts, for training its head on a buffer of features (train/, the head phase):
+  // encode(x) is forward() up to the head's input (B x C x H/8 x W/8, in the autocast's precision), head(f)
+  // the head on pixels (f: N x C -> N x 3 float32, coord_pred in float32), so that
+  // head(encode(x) as pixels) is forward(x). Local only.
+  torch::Tensor encode(const torch::Tensor& x);
+  torch::Tensor head(const torch::Tensor& features);
+  int feature_channels() const;
+  std::vector<torch::Tensor> head_parameters() const;  // head1, head2, coord_pred: weights and biases
   // Multiply-adds of one forward at batch 1 and height x width, from the layers' weights and the sizes
   // forward() gives each layer: a convolution's weights times its output pixels, a transposed convolution's
   // times its input pixels (each input pixel meets every weight once, before the crop). Biases,
@@ -52,6 +78,13 @@ class CoordNetImpl : public torch::nn::Module {
   torch::nn::Conv2d coord_pred_{nullptr};
   // Empty without batch_norm; else one per layer, in the order conv_a, conv_b (per level), upconv, iconv.
   std::vector<torch::nn::BatchNorm2d> bn_a_, bn_b_, bn_up_, bn_i_;
+  // The local network: its 3x3 convolutions (the residual block's two last), their BatchNorms (empty without
+  // batch_norm), the head's 1x1 convolutions; coord_pred_ is its output layer too.
+  bool local_ = false;
+  std::vector<torch::nn::Conv2d> local_conv_, local_head_;
+  std::vector<torch::nn::BatchNorm2d> local_bn_;
+  void build_table1(double width, bool batch_norm, int levels);
+  torch::Tensor forward_local(const torch::Tensor& x);
 };
 TORCH_MODULE(CoordNet);
 

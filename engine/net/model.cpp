@@ -163,7 +163,7 @@ Model Model::create(const ModelConfig& config, const std::string& device, uint64
   impl->device_name = resolve_device(device);
   impl->device = impl->device_name == "cuda" ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
   torch::manual_seed(seed);
-  impl->net = net::CoordNet(config.width, config.batch_norm, config.levels);
+  impl->net = net::CoordNet(config);
   impl->net->to(impl->device);
   if (impl->device.is_cuda()) net::compat::enable_cudnn_autotuner();  // fixed input sizes: pays after one step
   return Model(impl);

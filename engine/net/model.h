@@ -60,7 +60,8 @@ class Model {
   int64_t parameter_count() const;
 
   // Colour image (CV_8UC3 RGB, any size: it is resized to the input size) -> scene coordinates (CV_32FC3,
-  // world metres) at the input resolution. Thread-safe for concurrent calls (inference only).
+  // world metres) at the output resolution (config().output_width() x output_height(): the input's for
+  // table1, an eighth of it for local). Thread-safe for concurrent calls (inference only).
   cv::Mat predict(const cv::Mat& color) const;
 
   struct Impl;

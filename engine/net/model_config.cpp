@@ -15,6 +15,7 @@ namespace {
 const std::vector<OptionField<ModelConfig>>& model_config_fields() {
   using M = ModelConfig;
   static const std::vector<OptionField<M>> fields = {
+      text_field<M>("architecture", "", "table1|local", &M::architecture, "network"),
       number_field<M>("width", "", "", 0.05, 4.0, &M::width, "channel multiplier"),
       bool_field<M>("batch_norm", "", &M::batch_norm, "BatchNorm after each layer"),
       int_field<M>("levels", "", "", 1, 7, &M::levels, "encoder-decoder levels"),
@@ -34,8 +35,13 @@ std::string text_at(const Json& j, const char* key, const std::string& where) {
 
 }  // namespace
 
+int output_stride_of(const std::string& architecture) { return architecture == kLocal ? 8 : 1; }
+int ModelConfig::output_width() const { return (input_width + output_stride() - 1) / output_stride(); }
+int ModelConfig::output_height() const { return (input_height + output_stride() - 1) / output_stride(); }
+
 Json ModelConfig::to_json() const {
-  return {{"width", width},
+  return {{"architecture", architecture},
+          {"width", width},
           {"batch_norm", batch_norm},
           {"levels", levels},
           {"input_width", input_width},
@@ -67,10 +73,14 @@ ModelConfig ModelConfig::from_json(const Json& j, const std::string& where) {
 }
 
 void ModelConfig::check() const {
+  check_that(architecture == kTable1 || architecture == kLocal, "architecture",
+             "'" + architecture + "' is not table1 or local");
   check_range("width", width, 0.05, 4.0);
   check_range("levels", levels, 1, 7);
   check_range("input_width", input_width, 16, kMaxInputSide);
   check_range("input_height", input_height, 16, kMaxInputSide);
+  check_that(input_width % output_stride() == 0 && input_height % output_stride() == 0, "input_width x input_height",
+             "must be multiples of " + std::to_string(output_stride()) + " for the " + architecture + " network");
   check_that(int64_t{input_width} * input_height <= kMaxInputPixels, "input_width x input_height",
              "must be at most " + std::to_string(kMaxInputPixels) + " pixels (2048x1536)");
   check_that(centre.allFinite(), "centre", "must be finite");

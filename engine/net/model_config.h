@@ -19,14 +19,28 @@ namespace scr {
 constexpr int kMaxInputSide = 2048;
 constexpr int64_t kMaxInputPixels = int64_t{2048} * 1536;
 
+// The networks (engine/net/coord_net.h): "table1", the paper's full-frame encoder-decoder, predicts at the
+// input's resolution; "local", a shallow network of small receptive field, predicts one coordinate per 8 x 8
+// input pixels (output stride 8).
+inline constexpr const char* kTable1 = "table1";
+inline constexpr const char* kLocal = "local";
+
+// Input pixels per output pixel along each axis: 1 for table1, 8 for local.
+int output_stride_of(const std::string& architecture);
+
 struct ModelConfig {
-  double width = 1.0;       // channel multiplier (1 = the paper's Table 1)
-  bool batch_norm = false;  // BatchNorm after each layer (not in the paper)
-  int levels = 7;           // encoder-decoder levels; 7 = Table 1 (fewer: the deepest
-                            // ones left out, CoordNetImpl); absent in model.json: 7
-  int input_width = 640;    // the network runs at this resolution
+  std::string architecture = kTable1;  // "table1" | "local"; absent in model.json: "table1"
+  double width = 1.0;                  // channel multiplier (1 = the paper's Table 1; local: 64, 128, 256 channels)
+  bool batch_norm = false;             // BatchNorm after each layer (not in the paper)
+  int levels = 7;                      // encoder-decoder levels; 7 = Table 1 (fewer: the deepest
+                                       // ones left out, CoordNetImpl); absent in model.json: 7
+  int input_width = 640;               // the network runs at this resolution
   int input_height = 480;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // scene centre (mean training coordinate), metres
+  int output_stride() const { return output_stride_of(architecture); }
+  // The prediction's size: the input's over the stride, rounded up (the stride-2 layers round up).
+  int output_width() const;
+  int output_height() const;
   Json to_json() const;
   static ModelConfig from_json(const Json& j, const std::string& where);
   void check() const;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "augment/augment.h"
 #include "core/options.h"
 #include "core/rng.h"
 #include "solver/ransac.h"
@@ -48,11 +49,13 @@ EvaluationRun evaluate_model(const Scene& scene, const Model& model, const Evalu
   size_t take = options.max_frames > 0 ? std::min<size_t>(n, options.max_frames) : n;
   for (size_t k = 0; k < take; ++k) ids.push_back(all[take > 1 ? k * (n - 1) / (take - 1) : 0]);
 
-  // Coordinates are compared at the network's resolution; the scene is opened there with the same options.
+  // Coordinates are compared at the network's output resolution (its input's over its output stride); the
+  // scene is opened at the input's with the same options.
   SceneOptions so = scene.options();
   so.width = model.config().input_width;
   so.height = model.config().input_height;
   Scene at_input = Scene::open(scene.dir(), so);
+  const int stride = model.config().output_stride();
 
   EvaluationRun run;
   std::vector<FrameEvaluation> poses;
@@ -74,6 +77,8 @@ EvaluationRun evaluate_model(const Scene& scene, const Model& model, const Evalu
     e.network_ms = r.network_ms;
     e.truth_inliers = PnpProblem(r.correspondences, full)
                           .count_inliers(f->world_from_cam.inverse(), options.solver.inlier_threshold_px);
+    // The ground truth where the network predicts (at an output stride: each block's centre).
+    if (stride > 1) f->coords = truth_at_stride(*f, stride);
     CoordinateAccuracy acc = coordinate_accuracy(r.coords, f->coords, options.coordinate_thresholds_m);
     if (first) {
       run.coordinates = acc;

@@ -420,3 +420,103 @@ TEST(net, soft_clamped_loss_pulls_less_on_gross_errors) {
 }
 
 }  // namespace scr
+
+namespace scr {
+
+net::CoordNet local_net(double width, bool batch_norm) {
+  ModelConfig c;
+  c.architecture = kLocal;
+  c.width = width;
+  c.batch_norm = batch_norm;
+  return net::CoordNet(c);
+}
+
+// The local network: one output per 8 x 8 input pixels, named layers, and the head on pixels (the head phase)
+// is the network's own head.
+TEST(net, local_network_predicts_at_stride_8_and_its_head_runs_on_pixels) {
+  torch::manual_seed(2);
+  net::CoordNet model = local_net(0.5, true);
+  EXPECT_TRUE(model->local());
+  EXPECT_EQ(model->output_stride(), 8);
+  auto params = model->named_parameters();
+  EXPECT_EQ(params["conv1.weight"].sizes(), torch::IntArrayRef({32, 48, 3, 3}));  // 4 x 4 blocks of RGB: 48
+  EXPECT_EQ(params["conv3.weight"].sizes(), torch::IntArrayRef({64, 32, 3, 3}));
+  EXPECT_EQ(params["head2.weight"].sizes(), torch::IntArrayRef({128, 128, 1, 1}));
+  EXPECT_EQ(params["coord_pred.weight"].sizes(), torch::IntArrayRef({3, 128, 1, 1}));
+  EXPECT_FALSE(params.contains("conv1a.weight"));
+  model->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x = torch::randn({2, 3, 48, 64});
+  const torch::Tensor y = model->forward(x);
+  ASSERT_EQ(y.sizes(), torch::IntArrayRef({2, 3, 6, 8}));
+  const torch::Tensor f = model->encode(x);
+  ASSERT_EQ(f.sizes(), torch::IntArrayRef({2, model->feature_channels(), 6, 8}));
+  const torch::Tensor pixels = f.permute({0, 2, 3, 1}).reshape({-1, f.size(1)});
+  const torch::Tensor from_head = model->head(pixels).view({2, 6, 8, 3}).permute({0, 3, 1, 2});
+  EXPECT_LT((from_head - y).abs().max().item<double>(), 1e-5);
+  EXPECT_EQ(model->head_parameters().size(), 6u);  // head1, head2, coord_pred: weight and bias each
+  EXPECT_THROW(model->forward(torch::randn({1, 3, 44, 64})), c10::Error);  // sides must be multiples of 8
+  // model.json: the architecture round-trips; a file without the key is Table 1; a bad one is an error.
+  ModelConfig c;
+  c.architecture = kLocal;
+  c.input_width = 256;
+  c.input_height = 192;
+  EXPECT_EQ(ModelConfig::from_json(c.to_json(), "m").architecture, "local");
+  EXPECT_EQ(c.output_width(), 32);
+  EXPECT_EQ(c.output_height(), 24);
+  Json old = c.to_json();
+  old.erase("architecture");
+  EXPECT_EQ(ModelConfig::from_json(old, "m").architecture, "table1");
+  c.input_width = 250;  // not a multiple of the stride
+  EXPECT_THROW(c.check(), Error);
+  c.input_width = 256;
+  c.architecture = "dispnet";
+  EXPECT_THROW(c.check(), Error);
+}
+
+// Its receptive field: an output depends on the input pixels within receptive_field_px() of it and on no other
+// (a change just outside moves nothing; one at its edge does), so the stated 60 px is the network's own.
+TEST(net, local_network_sees_exactly_its_receptive_field) {
+  torch::manual_seed(3);
+  net::CoordNet model = local_net(0.25, false);
+  const int rf = model->receptive_field_px();
+  EXPECT_EQ(rf, 60);
+  model->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x = torch::randn({1, 3, 128, 128});
+  const torch::Tensor y = model->forward(x);
+  // Output (8, 8): its block starts at input pixel 64. Find which input columns along row 67 move it.
+  int lo = 1000, hi = -1;
+  for (int u = 0; u < 128; ++u) {
+    torch::Tensor x2 = x.clone();
+    x2.index_put_({0, torch::indexing::Slice(), 67, u}, 10.0);
+    if ((model->forward(x2)[0].index({torch::indexing::Slice(), 8, 8}) - y[0].index({torch::indexing::Slice(), 8, 8}))
+            .abs()
+            .max()
+            .item<double>() > 0) {
+      lo = std::min(lo, u);
+      hi = std::max(hi, u);
+    }
+  }
+  std::printf("local network: output (8, 8) depends on input columns %d-%d (%d px; receptive_field_px %d)\n", lo, hi,
+              hi - lo + 1, rf);
+  EXPECT_EQ(hi - lo + 1, rf);
+  // Table 1 at the cpu-table1 preset's input: every output sees the whole 64x48 image and more.
+  EXPECT_GT(net::CoordNet(0.5, true, 4)->receptive_field_px(), 64);
+}
+
+TEST(net, local_network_multiply_adds_are_its_layers_weights_times_their_pixels) {
+  net::CoordNet model = local_net(1.0, true);
+  const int64_t h = 192, w = 256, quarter = (h / 4) * (w / 4), eighth = (h / 8) * (w / 8);
+  int64_t expected = 0;
+  for (const auto& p : model->named_parameters()) {
+    const std::string& name = p.key();
+    if (p.value().dim() != 4) continue;
+    const bool at_quarter = name.rfind("conv1.", 0) == 0 || name.rfind("conv2.", 0) == 0;
+    expected += p.value().numel() * (at_quarter ? quarter : eighth);
+  }
+  EXPECT_EQ(model->forward_macs(h, w), expected);
+  std::printf("local network width 1 at 256x192: %.3f G multiply-adds a forward\n", expected / 1e9);
+}
+
+}  // namespace scr
