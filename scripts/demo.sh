@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The main job: set up, build, and run the whole pipeline on the embedded default, the synthetic `room` scene
 # the project renders itself (once, into $XDG_CACHE_HOME/scr/scenes/room-seed1), or on a scene you name:
-#   1. render the scene (default only), 2. print `scr scene info`, 3. train the `cpu` preset (once; an
-#   interrupted run is resumed), 4. evaluate on the test split and print the paper's table.
+#   1. render the scene (default only), 2. print `scr scene info`, 3. train the `cpu` preset (15 minutes, once;
+#   an interrupted run is resumed), 4. evaluate on the test split and print the paper's table.
 #   scripts/demo.sh                         default synthetic room
 #   scripts/demo.sh /data/7scenes/redkitchen a real 7-Scenes scene
 set -euo pipefail
@@ -29,9 +29,9 @@ echo "== scr scene info $scene"
 # trains needs a new folder by hand (say, a suffix after the hash).
 preset_key="$("$scr" train --preset cpu --print-config | sha256sum | cut -c1-12)"
 model="$cache/models/$(basename "$scene")-cpu-$preset_key"
-if [ -f "$model/train_state.json" ] && grep -q '"step": *\([0-9]*\)' "$model/train_state.json" &&
-   [ "$(sed -n 's/.*"step": *\([0-9]*\).*/\1/p' "$model/train_state.json")" = \
-     "$(sed -n 's/.*"total_steps": *\([0-9]*\).*/\1/p' "$model/train_state.json")" ]; then
+# train_state.json says "complete": true once the run has nothing left to do (its time budget and head phase
+# included); an interrupted run is resumed where its last checkpoint left it.
+if [ -f "$model/train_state.json" ] && grep -q '"complete": *true' "$model/train_state.json"; then
   echo "== model already trained: $model"
 else
   echo "== scr train --preset cpu (model in $model)"

@@ -58,15 +58,18 @@ int cmd_train(int argc, char** argv) {
   add_train_options(args);
   args.section("scene options");
   add_scene_options(args, false);
-  char note[640];
+  char note[900];
   std::snprintf(
       note, sizeof note,
-      "Ctrl-C (SIGINT) or SIGTERM writes a checkpoint and exits; --resume continues. One run at a time "
-      "writes a MODEL_DIR (a second is an error naming the first's PID). cpu preset: width %.2g%s, %d of 7 levels, "
-      "%dx%d, batch %d over %d replicas of %d thread(s), %d steps, Adam %.2g with cosine decay, precision "
-      "%s (this CPU: %s), augmentation ranges of its own (docs/training.md).",
-      cpu.width, cpu.batch_norm ? " with BatchNorm" : "", cpu.levels, cpu.input_width, cpu.input_height, cpu.batch_size,
-      cpu.replicas, cpu.torch_threads, cpu.max_steps, cpu.learning_rate, cpu.precision.c_str(),
+      "Ctrl-C (SIGINT) or SIGTERM writes a checkpoint and exits; --resume continues (a complete run says so and "
+      "trains nothing). One run at a time writes a MODEL_DIR (a second is an error naming the first's PID). cpu "
+      "preset: the %s network%s at %dx%d (output stride %d), batch %d on %d thread(s), Adam %.2g with cosine "
+      "decay, %.3g minutes in all (--minutes: the steps fitted to the measured step rate), the last %.3g of them "
+      "the head phase (%d views in the buffer, %d pixels a step), precision %s (this CPU: %s), 2D augmentation "
+      "with colour jitter (docs/training.md).",
+      cpu.architecture.c_str(), cpu.batch_norm ? " with BatchNorm" : "", cpu.input_width, cpu.input_height,
+      output_stride_of(cpu.architecture), cpu.batch_size, cpu.torch_threads, cpu.learning_rate, cpu.minutes,
+      cpu.head_minutes, cpu.buffer_views, cpu.head_batch, cpu.precision.c_str(),
       resolve_precision(cpu.precision, "cpu").c_str());
   args.note(note);
   if (!args.parse(argc, argv)) return 0;
@@ -105,6 +108,7 @@ int cmd_train(int argc, char** argv) {
           std::snprintf(extra, sizeof extra, "loss %.4f m%s  lr %.2g  epoch %.1f", ev.loss, ray, ev.learning_rate,
                         ev.epoch);
         }
+        bar->set_total(ev.total_steps);  // fitted as the run goes under a time budget (--minutes)
         bar->set_rate(ev.steps_per_s);
         bar->set_elapsed(ev.elapsed_s);  // from the run's first step, not from this first logged one
         bar->update(ev.step, extra);
@@ -285,6 +289,11 @@ int cmd_bench_net(int argc, char** argv) {
   // first and last variant on a CPU: 50 s a step on two cores), and every row's label, so that the label
   // column fits the longest of them.
   auto step_variants_of = [&](const TrainOptions& o, bool paper) {
+    if (o.architecture == kLocal) {
+      std::vector<NetVariant> local;
+      for (const NetVariant& v : variants) local.push_back(NetVariant{v.precision, v.channels_last, 7, kLocal});
+      return local;
+    }
     std::vector<NetVariant> out = variants;
     if (o.levels != 7)
       for (const NetVariant& v : variants) out.push_back(NetVariant{v.precision, v.channels_last, o.levels});
@@ -292,15 +301,20 @@ int cmd_bench_net(int argc, char** argv) {
     return out;
   };
   auto step_label = [](const char* name, const TrainOptions& o, const NetVariant& v) {
-    char label[160];
+    char label[200];
     std::snprintf(label, sizeof label, "%s: width %.2g%s, %dx%d, batch %d, %s", name, o.width,
                   o.batch_norm ? " BN" : "", o.input_width, o.input_height, o.batch_size, v.label().c_str());
     return std::string(label);
   };
   const std::string forward_prefix = "full-frame CoordNet, 640x480, width 1, ";
+  const TrainOptions cpu = TrainOptions::preset_options("cpu");
+  const std::string local_prefix =
+      "local network, " + std::to_string(cpu.input_width) + "x" + std::to_string(cpu.input_height) + ", width 1, ";
   size_t label_width = 52;  // the fixed labels (headers, patch, speed-up, matrix product) fit in 52
-  for (const NetVariant& v : variants) label_width = std::max(label_width, forward_prefix.size() + v.label().size());
-  for (const char* name : {"cpu", "paper"}) {
+  for (const NetVariant& v : variants)
+    label_width =
+        std::max({label_width, forward_prefix.size() + v.label().size(), local_prefix.size() + v.label().size()});
+  for (const char* name : {"cpu", "cpu-table1", "paper"}) {
     const TrainOptions o = TrainOptions::preset_options(name);
     for (const NetVariant& v : step_variants_of(o, std::string(name) == "paper"))
       label_width = std::max(label_width, step_label(name, o, v).size());
@@ -338,6 +352,26 @@ int cmd_bench_net(int argc, char** argv) {
                     {"gflop", gflop},
                     {"gflop_per_s", rate}});
   }
+  // The cpu preset's local network at its own input: what one of its predictions costs.
+  const double local_gflop =
+      2.0 * static_cast<double>(coord_net_forward_macs(1.0, cpu.input_width, cpu.input_height, 7, kLocal)) / 1e9;
+  for (const NetVariant& v : variants) {
+    const NetVariant lv{v.precision, v.channels_last, 7, kLocal};
+    TimingStats t = time_full_frame_forward(1.0, cpu.input_width, cpu.input_height, device, runs, lv);
+    const double rate = local_gflop / (t.median_ms / 1000.0);
+    std::printf("%-*s %10.1f %10.1f %10.1f\n", lw, (local_prefix + v.label()).c_str(), t.median_ms, t.p90_ms, rate);
+    rows.push_back(
+        {{"figure", "forward_local_" + std::to_string(cpu.input_width) + "x" + std::to_string(cpu.input_height)},
+         {"variant", lv.label()},
+         {"precision", v.precision},
+         {"channels_last", v.channels_last},
+         {"device", device},
+         {"threads", threads},
+         {"median_ms", t.median_ms},
+         {"p90_ms", t.p90_ms},
+         {"gflop", local_gflop},
+         {"gflop_per_s", rate}});
+  }
   std::printf("%-*s %10.1f %10.1f\n", lw, "patch network, 1600 patches of 42x42, fp32", patch.median_ms, patch.p90_ms);
   std::printf("%-*s %10.1fx\n", lw, "full-frame speed-up (fp32)", patch.median_ms / full_fp32_ms);
   rows.push_back({{"figure", "forward_patch_1600"},
@@ -370,7 +404,7 @@ int cmd_bench_net(int argc, char** argv) {
         "(on cuda the fp32 product is cuBLAS's full fp32, while the fp32 convolutions may run in TF32 (the\n"
         " LibTorch line above): there the fp32 forward can beat the product's rate)\n");
   std::printf("\n%-*s %10s %10s\n", lw, "training step (forward+backward+Adam)", "median ms", "images/s");
-  for (const char* name : {"cpu", "paper"}) {
+  for (const char* name : {"cpu", "cpu-table1", "paper"}) {
     const TrainOptions o = TrainOptions::preset_options(name);
     const bool paper_on_cpu = std::string(name) == "paper" && device != "cuda";  // 50 s a step on two cores
     for (const NetVariant& v : step_variants_of(o, std::string(name) == "paper")) {
@@ -381,6 +415,7 @@ int cmd_bench_net(int argc, char** argv) {
       std::printf("%-*s %10.1f %10.1f\n", lw, step_label(name, o, v).c_str(), t.median_ms,
                   o.batch_size * 1000.0 / t.median_ms);
       rows.push_back({{"figure", std::string("train_step_") + name},
+                      {"architecture", v.architecture},
                       {"variant", v.label()},
                       {"precision", v.precision},
                       {"channels_last", v.channels_last},

@@ -4,8 +4,9 @@ namespace scr::cli {
 
 void add_train_options(Args& args) {
   args.option("preset", "NAME",
-              "paper (the paper's schedule: width 1, 640x480, batch 16, 800 epochs) or cpu (minutes on a laptop CPU, "
-              "see docs/training.md)",
+              "paper (the paper's schedule: width 1, 640x480, batch 16, 800 epochs), cpu (15 minutes of the local "
+              "network on the machine it runs on) or cpu-table1 (the previous cpu preset: Table 1's network at "
+              "64x48, 12000 steps); see docs/training.md",
               "cpu")
       .option("config", "FILE",
               "training config JSON applied over the preset (keys as in the saved model.json 'train')")
@@ -22,6 +23,9 @@ TrainOptions train_options_from(const Args& args) {
   if (args.has("steps") && args.has("epochs")) throw UsageError("--steps and --epochs: give one of them");
   apply_field_flags(args, train_option_fields(), o);
   if (args.has("epochs")) o.max_steps = 0;  // the run length in epochs
+  // A run length in steps or epochs turns the preset's (or the config's) time budget off, unless --minutes
+  // is given too (it then only sets the first steps' provisional length).
+  if ((args.has("steps") || args.has("epochs")) && !args.has("minutes")) o.minutes = 0;
   if (args.has("input")) std::tie(o.input_width, o.input_height) = args.get_size("input");
   o.check();
   return o;

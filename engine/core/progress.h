@@ -19,6 +19,8 @@ class ProgressBar {
   // Count the elapsed time ("took") from `seconds` ago: for work timed elsewhere that began before the bar
   // was made (a training run's bar appears with its first logged step).
   void set_elapsed(double seconds);
+  // A new total (a run whose length is fitted to a time budget as it goes).
+  void set_total(int64_t total) { total_ = total; }
 
   double elapsed_s() const;
 

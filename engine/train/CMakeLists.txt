@@ -5,12 +5,12 @@
 # scr::train_config: the torch-free part (TrainOptions, checkpoint sets, train_state.json), built without
 # LibTorch too (the tests and tests/fuzz reach it there).
 scr_add_module(train_config
-  SOURCES checkpoint_set.cpp train_options.cpp
+  SOURCES checkpoint_set.cpp time_budget.cpp train_options.cpp
   DEPS scr::net_config scr::augment scr::core
   PRIVATE_DEPS ZLIB::ZLIB)
 if(SCR_WITH_TORCH)
   scr_add_module(train
-    SOURCES run_training.cpp scene_task.cpp trainer.cpp training_parts.cpp
+    SOURCES head_phase.cpp run_training.cpp scene_task.cpp trainer.cpp training_parts.cpp
     DEPS scr::train_config scr::net scr::reloc scr::batch scr::augment scr::data scr::core
     PRIVATE_DEPS ${TORCH_LIBRARIES})
 endif()

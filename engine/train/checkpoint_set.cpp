@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -118,11 +119,25 @@ TrainState TrainState::from_json(const Json& state, const std::string& where) {
   if (t.total_steps.is_number_integer() && t.step > t.total_steps.get<int64_t>())
     fail(where, "step " + std::to_string(t.step) + " is past its run's " + t.total_steps.dump() +
                     " steps (a damaged train state)");
+  const Json elapsed = state.value("elapsed_s", Json(0.0));
+  if (!elapsed.is_number() || !std::isfinite(elapsed.get<double>()) || elapsed.get<double>() < 0)
+    fail(where, "elapsed_s " + elapsed.dump() + " is not a non-negative number of seconds (a damaged train state)");
+  t.elapsed_s = elapsed.get<double>();
+  const Json head = state.value("head_steps", Json(0));
+  if (!head.is_number_integer() || head.get<int64_t>() < 0)
+    fail(where, "head_steps " + head.dump() + " is not a non-negative integer (a damaged train state)");
+  t.head_steps = head.get<int64_t>();
+  // Before the key: complete when the steps reached the run's length (there was no head phase then).
+  const bool reached = t.total_steps.is_number_integer() && t.step >= t.total_steps.get<int64_t>();
+  const Json complete = state.value("complete", Json(reached));
+  if (!complete.is_boolean())
+    fail(where, "complete " + complete.dump() + " is not true or false (a damaged train state)");
+  t.complete = complete.get<bool>();
   return t;
 }
 
 void TrainState::check_options(const Json& current, const std::string& where) const {
-  for (const char* k : {"width", "batch_norm", "levels", "input_width", "input_height", "batch_size"}) {
+  for (const char* k : {"architecture", "width", "batch_norm", "levels", "input_width", "input_height", "batch_size"}) {
     const Json now = current.is_object() && current.contains(k) ? current[k] : Json();
     if (options.contains(k) && options[k] != now)
       fail(where, std::string("checkpoint was made with ") + k + " = " + options[k].dump() + ", the options say " +

@@ -44,10 +44,16 @@ struct TrainState {
   int64_t step = 0;               // "step": a non-negative integer; absent: 0
   Json total_steps;               // "total_steps": the run's length; checked against step where it is an integer
   Json options = Json::object();  // "options": TrainOptions::to_json() of the run that wrote it
+  double elapsed_s = 0;           // "elapsed_s": the run's training seconds up to the step (a time budget's
+                                  // spent part); absent (before the key): 0
+  int64_t head_steps = 0;         // "head_steps": the head phase's steps, once it has finished; absent: 0
+  bool complete = false;          // "complete": the run has nothing left to do (both phases); absent: whether
+                                  // step reached total_steps
   // Errors name `where` (the file): not an object, a step that is not a non-negative integer or is past
   // total_steps.
   static TrainState from_json(const Json& json, const std::string& where);
-  // The options that fix the network and the batch (width, batch_norm, levels, input size, batch_size) in
+  // The options that fix the network and the batch (architecture, width, batch_norm, levels, input size,
+  // batch_size) in
   // `options` (this run's TrainOptions::to_json()) are the checkpoint's where it records them; throws naming
   // the first that differs.
   void check_options(const Json& options, const std::string& where) const;

@@ -42,9 +42,10 @@ TrainOptions plan_train_options(const ScenesPlan& plan) {
 bool model_is_complete(const fs::path& model_dir) {
   try {
     const std::optional<training::CheckpointManifest> m = training::read_checkpoint_manifest(model_dir);
-    if (!m || m->step < m->total_steps) return false;
+    if (!m) return false;
     training::verify_checkpoint_set(model_dir, *m);
-    return true;
+    // train_state.json says whether anything is left (a head phase after the steps, a time budget).
+    return training::read_train_state(model_dir / m->set / "train_state.json").complete;
   } catch (const Error&) {
     return false;
   }

@@ -1,5 +1,6 @@
 #include "train/train_options.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -14,8 +15,11 @@ const std::vector<OptionField<TrainOptions>>& train_option_fields() {
   // Key, flag, (unit,) range or choices, member, help. The ranges are check()'s; the cross-field rules are in
   // check() below. "augmentation" is AugmentOptions' own list (augment_option_fields()).
   static const std::vector<OptionField<T>> fields = {
-      text_field<T>("preset", "", "paper|cpu|custom", &T::preset,
+      text_field<T>("preset", "", "paper|cpu|cpu-table1|custom", &T::preset,
                     "the preset these values started from (scr train --preset picks one)"),
+      text_field<T>("architecture", "architecture", "table1|local", &T::architecture,
+                    "network: table1 (the paper's full-frame encoder-decoder, output at the input's resolution) or "
+                    "local (a shallow network of small receptive field, one output per 8 x 8 input pixels)"),
       number_field<T>("width", "width", "", 0.05, 4.0, &T::width, "network width multiplier (1 = the paper's)"),
       bool_field<T>("batch_norm", "batch-norm", &T::batch_norm, "BatchNorm after each layer (not in the paper)"),
       int_field<T>("levels", "levels", "", 1, 7, &T::levels,
@@ -39,6 +43,18 @@ const std::vector<OptionField<TrainOptions>>& train_option_fields() {
       number_field<T>("epochs", "epochs", "", 1e-3, 1e9, &T::epochs, "run length in epochs (when max_steps is 0)"),
       int_field<T>("max_steps", "steps", "", 0, 2000000000, &T::max_steps,
                    "run length in steps (0: epochs decide; --steps overrides epochs)"),
+      number_field<T>("minutes", "minutes", "min", 0.0, 1e6, &T::minutes,
+                      "run length in time: train for this many minutes, the steps fitted to the measured step rate "
+                      "and the schedule to the steps (0: max_steps or epochs decide)"),
+      int_field<T>("buffer_views", "buffer-views", "", 0, 10000000, &T::buffer_views,
+                   "head phase (local network): augmented views whose features fill the buffer (0: no head phase)"),
+      int_field<T>("head_steps", "head-steps", "", 0, 100000000, &T::head_steps,
+                   "head phase: steps on the buffer (with --minutes only the provisional length)"),
+      int_field<T>("head_batch", "head-batch", "", 1, 1000000, &T::head_batch, "head phase: pixels per step"),
+      number_field<T>("head_learning_rate", "head-lr", "", 1e-8, 1.0, &T::head_learning_rate,
+                      "head phase: Adam's rate after the warm-up"),
+      number_field<T>("head_minutes", "head-minutes", "min", 0.0, 1e6, &T::head_minutes,
+                      "head phase under a time budget: the last this many minutes of --minutes (buffer included)"),
       number_field<T>("ray_angle_weight", "ray-angle-weight", "", 0.0, 100.0, &T::ray_angle_weight,
                       "add this times the mean ray angle error (pixels of each sample's image) to the loss (metres "
                       "per pixel; 0 = eq. 1 only, the paper's; docs/training.md)"),
@@ -77,18 +93,19 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     o.preset = "paper";
     return o;  // the struct's defaults are the paper's
   }
-  if (name == "cpu") {
-    // Measured on a 2-core CPU (docs/training.md): the paper's network at half width with BatchNorm and its
-    // first 4 of 7 levels (at 64x48 the deeper ones run at 2x2 and 1x1 pixels and held 93 % of the weights:
-    // leaving them out trains about 3x as many steps a second and fits better per second, item 33), at 64x48
-    // (the solver still gets 40 x 40 correspondences in original pixel units), bf16 where the CPU has it
-    // (precision auto), many small images per step rather than few large ones, a short warm-up and a cosine
-    // decay from a high rate, two replicas of one LibTorch thread each (data parallel: intra-op threads do
-    // not scale at this size), one loader thread, 2D ranges and 3D rotations narrower than the paper's (they
-    // fit faster), a wider 3D translation (0.6 m against 0.2 m: the test paths lie about 0.5 m from the
-    // training paths), sub-pixel 2D labels and eq. 1 soft-clamped at 0.5 m (gross errors pull less: 8.3
-    // against 9.3 cm at 3900 steps, item 34). About 13-14 minutes on two cores with bf16 (docs/benchmarks.md).
-    o.preset = "cpu";
+  if (name == "cpu-table1") {
+    // The cpu preset before the local network (docs/training.md items 1-39), measured on a 2-core CPU: the
+    // paper's network at half width with BatchNorm and its first 4 of 7 levels (at 64x48 the deeper ones run
+    // at 2x2 and 1x1 pixels and held 93 % of the weights: leaving them out trains about 3x as many steps a
+    // second and fits better per second, item 33), at 64x48 (the solver still gets 40 x 40 correspondences in
+    // original pixel units), bf16 where the CPU has it (precision auto), many small images per step rather
+    // than few large ones, a short warm-up and a cosine decay from a high rate, two replicas of one LibTorch
+    // thread each (data parallel: intra-op threads do not scale at this size), one loader thread, 2D ranges
+    // and 3D rotations narrower than the paper's (they fit faster), a wider 3D translation (0.6 m against
+    // 0.2 m: the test paths lie about 0.5 m from the training paths), sub-pixel 2D labels and eq. 1
+    // soft-clamped at 0.5 m (gross errors pull less: 8.3 against 9.3 cm at 3900 steps, item 34). 12000 steps:
+    // 7.5 minutes on a 2-core Zen 4 with bf16, 19 in fp32 on an AVX2-only one (docs/benchmarks.md).
+    o.preset = "cpu-table1";
     o.width = 0.5;
     o.levels = 4;
     o.batch_norm = true;
@@ -116,7 +133,54 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     o.checkpoint_every = 500;
     return o;
   }
-  throw Error("preset '" + name + "': expected 'paper' or 'cpu'");
+  if (name == "cpu") {
+    // 15 minutes on the machine it runs on (docs/training.md items 40-): the local network (output stride 8,
+    // a 60-pixel receptive field: a third of the 192-pixel-high input) at 256x192, BatchNorm, bf16 where the
+    // CPU has it, batch 16 on one network of two LibTorch threads, Adam 5e-3 with 100 warm-up steps and a
+    // cosine decay, eq. 1 soft-clamped at 0.5 m; 2D augmentation on every sample (scale 0.67-1.5, rotation
+    // +-15 deg, shift +-10 %, ACE's ranges) with colour jitter of +-20 %; the last 4 of the 15 minutes the
+    // head phase: the features of 6000 augmented views in a buffer and the head on 8192 random pixels of it
+    // a step.
+    o.preset = "cpu";
+    o.architecture = kLocal;
+    o.width = 1.0;
+    o.batch_norm = true;
+    o.input_width = 256;
+    o.input_height = 192;
+    o.learning_rate = 5e-3;
+    o.schedule = "cosine";
+    o.warmup_steps = 100;
+    o.batch_size = 16;
+    o.max_steps = 0;
+    o.epochs = 100;  // the provisional length of the first steps only: the budget decides
+    o.minutes = 15;
+    o.buffer_views = 6000;
+    o.head_minutes = 4;
+    o.head_steps = 12000;  // provisional, as the epochs
+    o.head_batch = 8192;
+    o.head_learning_rate = 3e-3;
+    o.augmentation.p_2d = 1.0;
+    o.augmentation.p_3d = 0.0;
+    o.augmentation.p_original = 0.0;
+    o.augmentation.translation_x_max = 0.1;
+    o.augmentation.translation_y_max = 0.1;
+    o.augmentation.rotation_max_deg = 15.0;
+    o.augmentation.scale_min = 1.0 / 1.5;
+    o.augmentation.scale_max = 1.5;
+    o.augmentation.brightness_max = 0.2;
+    o.augmentation.contrast_max = 0.2;
+    o.augmentation.saturation_max = 0.2;
+    o.augmentation.subpixel_depth_ratio = 0.05;
+    o.loss_clamp_m = 0.5;
+    o.workers = 1;
+    o.torch_threads = 2;
+    o.replicas = 1;
+    o.validate_every = 500;
+    o.validation_frames = 40;
+    o.checkpoint_every = 500;
+    return o;
+  }
+  throw Error("preset '" + name + "': expected 'paper', 'cpu' or 'cpu-table1'");
 }
 
 void TrainOptions::check() const {
@@ -124,8 +188,19 @@ void TrainOptions::check() const {
   augmentation.check();
   check_that(int64_t{input_width} * input_height <= kMaxInputPixels, "input_width x input_height",
              "must be at most " + std::to_string(kMaxInputPixels) + " pixels (2048x1536)");
+  const int stride = output_stride_of(architecture);
+  check_that(
+      input_width % stride == 0 && input_height % stride == 0, "input_width x input_height",
+      "must be multiples of " + std::to_string(stride) + " for the " + architecture + " network (its output stride)");
+  if (buffer_views > 0) {
+    check_that(architecture == kLocal, "buffer_views", "a head phase needs the local network (architecture local)");
+    check_that(minutes > 0 ? head_minutes > 0 && head_minutes < minutes : head_steps > 0,
+               minutes > 0 ? "head_minutes" : "head_steps",
+               minutes > 0 ? "must be above 0 and below minutes for a head phase under a time budget"
+                           : "must be above 0 for a head phase (buffer_views > 0)");
+  }
   check_that(replicas <= batch_size, "replicas", "must not exceed batch_size (each replica needs a share)");
-  if (batch_norm) {
+  if (batch_norm && architecture != kLocal) {
     // BatchNorm in training needs more than one value per channel in every layer; the deepest layers are
     // the input's size over 2^levels, rounded up (1x1 at 64x48 with the paper's 7 levels, 2x2 with 5).
     const int64_t f = int64_t{1} << levels;
@@ -147,6 +222,9 @@ void TrainOptions::merge_json(const Json& j, const std::string& where) {
   if (!j.is_object()) fail(where, "training config must be a JSON object");
   TrainOptions o = *this;  // all or nothing: a bad key leaves these options as they were
   fields_merge_json(train_option_fields(), j, o, where, {"augmentation"});
+  // A run length in steps or epochs is more specific than the time budget of what it is merged over (the
+  // cpu preset's 15 minutes): without a "minutes" of its own, it turns the budget off.
+  if ((j.contains("max_steps") || j.contains("epochs")) && !j.contains("minutes")) o.minutes = 0;
   if (j.contains("augmentation") && !j["augmentation"].is_null()) {
     // Over the options so far (the preset's), like every other key: a config naming one range keeps the rest.
     if (!j["augmentation"].is_object()) fail(where, "augmentation: must be a JSON object");
@@ -166,6 +244,14 @@ int64_t TrainOptions::total_steps(int64_t frames) const {
   if (max_steps > 0) return max_steps;
   double steps_per_epoch = std::ceil(static_cast<double>(frames) / batch_size);
   return std::max<int64_t>(1, static_cast<int64_t>(std::ceil(epochs * steps_per_epoch)));
+}
+
+double TrainOptions::head_learning_rate_at(int64_t step, int64_t total) const {
+  const int64_t warmup = std::min<int64_t>(kHeadWarmupSteps, std::max<int64_t>(1, total / 10));
+  if (step < warmup) return head_learning_rate * static_cast<double>(step + 1) / warmup;
+  const double t = total > warmup ? std::clamp(static_cast<double>(step - warmup) / (total - warmup), 0.0, 1.0) : 1.0;
+  const double floor_lr = head_learning_rate * lr_min_factor;
+  return floor_lr + (head_learning_rate - floor_lr) * 0.5 * (1.0 + std::cos(M_PI * t));
 }
 
 double TrainOptions::learning_rate_at(int64_t step, int64_t total, int64_t frames) const {

@@ -12,13 +12,15 @@
 namespace scr {
 
 struct TrainOptions {
-  std::string preset = "cpu";  // the preset these values started from ("paper" | "cpu")
-  // Network (engine/net): the paper's Table 1 times `width`, run at input_width x input_height.
-  double width = 1.0;       // channel multiplier; paper 1
-  bool batch_norm = false;  // BatchNorm after each layer; not in the paper (false)
-  int levels = 7;           // encoder-decoder levels, 1-7; paper 7 (fewer: the deepest left out, for
-                            // small inputs where they run at 1x1 pixels; net/coord_net.h)
-  int input_width = 640;    // paper 640x480
+  std::string preset = "cpu";  // the preset these values started from ("paper" | "cpu" | "cpu-table1")
+  // Network (engine/net): the paper's Table 1 times `width`, run at input_width x input_height, or the local
+  // network of output stride 8 (net/model_config.h).
+  std::string architecture = "table1";  // "table1" (paper) | "local"
+  double width = 1.0;                   // channel multiplier; paper 1
+  bool batch_norm = false;              // BatchNorm after each layer; not in the paper (false)
+  int levels = 7;                       // encoder-decoder levels, 1-7; paper 7 (fewer: the deepest left out, for
+                                        // small inputs where they run at 1x1 pixels; net/coord_net.h)
+  int input_width = 640;                // paper 640x480
   int input_height = 480;
   // Adam.
   double learning_rate = 1e-4;  // initial learning rate; paper 1e-4
@@ -36,6 +38,23 @@ struct TrainOptions {
   int batch_size = 16;  // paper 16
   double epochs = 800;  // run length; an epoch is one pass over the training frames; paper 800
   int max_steps = 0;    // if > 0, the run length in steps instead of epochs
+  // If > 0, the run length in time: this many minutes of training (steps, validations, checkpoints; not the
+  // loading before), the steps following from the step rate measured as the run goes (train/time_budget.h),
+  // the schedule fitted to them; max_steps and epochs then only set the provisional length of the first steps.
+  // A config or flag that gives max_steps or epochs without minutes turns it off (merge_json).
+  double minutes = 0;
+  // The head phase (local network only; not in the paper, after ACE, Brachmann et al., CVPR 2023): after the
+  // steps above, the encoder is frozen, its features of buffer_views augmented views fill a buffer (every
+  // valid output pixel), and the head alone is trained on random pixels of it: head_steps steps of
+  // head_batch pixels each, Adam from head_learning_rate with a linear warm-up (kHeadWarmupSteps) and a cosine
+  // decay to lr_min_factor. Each step sees pixels of thousands of views where a step of the whole network
+  // sees batch_size. With a time budget the phase takes the last head_minutes of `minutes` (buffer included)
+  // and head_steps only sets its provisional length. 0 views: no head phase.
+  int buffer_views = 0;
+  int head_steps = 0;
+  int head_batch = 8192;
+  double head_learning_rate = 3e-3;
+  double head_minutes = 0;
   // Loss: the paper's eq. 1 (mean Euclidean distance, metres) plus ray_angle_weight times the mean ray
   // angle error in pixels of the sample's image (net::masked_ray_angle_loss, sample_ray_camera: about the
   // reprojection error under the sample's true pose; blind to errors along the viewing ray, as the solver is).
@@ -75,11 +94,16 @@ struct TrainOptions {
   Json to_json() const;
   // Missing keys keep their current values (so a file can override a preset); unknown keys are errors.
   void merge_json(const Json& json, const std::string& where);
-  static TrainOptions preset_options(const std::string& name);  // "paper" | "cpu"; throws otherwise
+  static TrainOptions preset_options(const std::string& name);  // "paper" | "cpu" | "cpu-table1"; throws otherwise
   // Steps of the whole run for a training set of `frames` frames.
   int64_t total_steps(int64_t frames) const;
   // Learning rate at `step` of a run of `total` steps.
   double learning_rate_at(int64_t step, int64_t total, int64_t frames) const;
+  // The head phase's rate at its step `step` of `total`: warm-up over kHeadWarmupSteps (or a tenth of a
+  // shorter phase), then a cosine from head_learning_rate to head_learning_rate * lr_min_factor.
+  double head_learning_rate_at(int64_t step, int64_t total) const;
+  bool head_phase() const { return buffer_views > 0; }
+  static constexpr int kHeadWarmupSteps = 200;
 };
 
 // Every field but "augmentation" (AugmentOptions has its own list): config key, scr train's flag, range,

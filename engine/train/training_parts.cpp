@@ -114,6 +114,8 @@ RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames
     const TrainState state = read_train_state(state_file);
     state.check_options(options_json, state_file.string());
     start.step = state.step;
+    start.elapsed_s = state.elapsed_s;
+    start.head_steps = state.head_steps;
     start.model = Model::load(set_dir, o.device);
     make_adam();
     try {
@@ -141,10 +143,12 @@ RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames
       fail(out.string(), "the init model folder is the output folder (train into another one)");
     start.model = Model::load(init, o.device);  // errors name the folder's files
     const ModelConfig& ic = start.model.config();
-    if (ic.width != o.width || ic.batch_norm != o.batch_norm || ic.levels != o.levels)
+    if (ic.architecture != o.architecture || ic.width != o.width || ic.batch_norm != o.batch_norm ||
+        ic.levels != o.levels)
       fail((init / "model.json").string(),
-           "init_model has width " + std::to_string(ic.width) + ", batch_norm " + (ic.batch_norm ? "on" : "off") +
-               ", levels " + std::to_string(ic.levels) + "; the options say width " + std::to_string(o.width) +
+           "init_model has architecture " + ic.architecture + ", width " + std::to_string(ic.width) + ", batch_norm " +
+               (ic.batch_norm ? "on" : "off") + ", levels " + std::to_string(ic.levels) +
+               "; the options say architecture " + o.architecture + ", width " + std::to_string(o.width) +
                ", batch_norm " + (o.batch_norm ? "on" : "off") + ", levels " + std::to_string(o.levels));
     start.model.impl()->config.input_width = o.input_width;  // the network is fully convolutional
     start.model.impl()->config.input_height = o.input_height;
@@ -152,6 +156,7 @@ RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames
     message("starting from " + init.string() + " (its weights, BatchNorm statistics and scene centre)");
   } else {
     ModelConfig mc;
+    mc.architecture = o.architecture;
     mc.width = o.width;
     mc.batch_norm = o.batch_norm;
     mc.levels = o.levels;
@@ -178,7 +183,7 @@ StepRunner::StepRunner(Model::Impl& impl, const TrainOptions& o, const MessageFn
     message("replicas = " + std::to_string(o.replicas) + " is a CPU setting: on " + impl.device_name +
             " one network takes the whole batch");
   for (int r = 1; r < replicas; ++r) {
-    net::CoordNet c(impl.config.width, impl.config.batch_norm, impl.config.levels);
+    net::CoordNet c(impl.config);
     c->to(impl.device);
     net::set_channels_last(*c, impl.channels_last);
     c->train();
@@ -290,14 +295,14 @@ LossParts StepRunner::step(const Batch& b, torch::optim::Adam& adam, double lear
   return parts;
 }
 
-Checkpointer::Checkpointer(fs::path out_dir, Json extra, Json options, int64_t total_steps, std::string current_set)
+Checkpointer::Checkpointer(fs::path out_dir, Json extra, Json options, std::string current_set)
     : out_(std::move(out_dir)),
       extra_(std::move(extra)),
       options_(std::move(options)),
-      total_(total_steps),
       current_(std::move(current_set)) {}
 
-fs::path Checkpointer::save(const Model& model, torch::optim::Adam& adam, int64_t step) {
+fs::path Checkpointer::save(const Model& model, torch::optim::Adam& adam, const Progress& progress) {
+  const int64_t step = progress.step, total_steps = progress.total_steps;
   const fs::path set = new_checkpoint_set_dir(out_, step);
   CheckpointManifest committed;
   try {
@@ -305,8 +310,13 @@ fs::path Checkpointer::save(const Model& model, torch::optim::Adam& adam, int64_
     std::ostringstream bytes;
     torch::save(adam, bytes);
     write_file_atomic(set / "checkpoint.pt", bytes.str());  // temporary file + rename, unique per call
-    save_json_file(set / "train_state.json", {{"step", step}, {"total_steps", total_}, {"options", options_}});
-    committed = commit_checkpoint_set(out_, set, step, total_);  // its last act, the manifest's rename, commits
+    save_json_file(set / "train_state.json", {{"step", step},
+                                              {"total_steps", total_steps},
+                                              {"elapsed_s", progress.elapsed_s},
+                                              {"head_steps", progress.head_steps},
+                                              {"complete", progress.complete},
+                                              {"options", options_}});
+    committed = commit_checkpoint_set(out_, set, step, total_steps);  // its last act, the manifest's rename, commits
   } catch (...) {
     std::error_code ec;
     fs::remove_all(set, ec);  // not committed: checkpoint.json still names the previous set
@@ -340,7 +350,7 @@ std::shared_ptr<TrainSnapshot> make_snapshot(const Model& model, const Frame& so
   s->step = step;
   s->frame = source.id;
   s->color = source.color;
-  s->ground_truth = source.coords;
+  s->ground_truth = truth_at_stride(source, model.config().output_stride());  // where the network predicts
   s->camera = source.camera;
   s->world_from_cam = source.world_from_cam;
   s->predicted = model.predict(source.color);

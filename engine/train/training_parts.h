@@ -105,7 +105,8 @@ class BatchLoader {
             a.frame = f;
           const SampleRayCamera rc = sample_ray_camera(a.frame, a.params);
           colors.push_back(a.frame.color);
-          coords.push_back(a.frame.coords);
+          // At the network's output grid (one label per output; the frame's own at stride 1).
+          coords.push_back(coords_at_stride(a.frame.coords, stride_, rc.centre_world, kStrideLabelDepthRatio));
           const Eigen::Vector3d c = rc.centre_world - centre_;  // in the network's frame (the target's)
           centres.insert(centres.end(),
                          {static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
@@ -131,6 +132,7 @@ class BatchLoader {
   }
   const std::vector<Frame>& frames_;
   const TrainOptions o_;
+  const int stride_ = output_stride_of(o_.architecture);
   const Eigen::Vector3d centre_;
   const bool pinned_;
   std::mutex m_;
@@ -157,6 +159,8 @@ struct RunStart {
   Model model;
   std::unique_ptr<torch::optim::Adam> adam;
   int64_t step = 0;            // the first step to run (the checkpoint's when resumed)
+  double elapsed_s = 0;        // the run's training seconds before this session (the checkpoint's when resumed)
+  int64_t head_steps = 0;      // the checkpoint's finished head phase (0: none)
   bool resumed = false;        // from out_dir's checkpoint
   std::string init_record;     // where the weights started (model.json's "init_model"; "" for a fresh network)
   std::string checkpoint_set;  // the set resumed from ("checkpoint-30"; "" for a new run or a folder of before
@@ -279,22 +283,64 @@ class StepRunner {
   std::unique_ptr<ReplicaThreads> threads_;
 };
 
+// --- The head phase (local network, TrainOptions::head_phase) ---------------------------------------------
+
+// Every valid output pixel of `views` augmented views from `loader` (batches of batch_size): its encoder
+// features (CoordNetImpl::encode, in the model's precision; bf16 when the model trains in it) and its target
+// (metres, relative to the scene centre). The encoder runs in eval mode (BatchNorm's running statistics, as
+// at inference) without gradients. Stops early, with what it has, when `should_stop` says so.
+// The buffer's views are the loader's batches from this step on, far from any run's own steps, so that their
+// augmentation seeds are not the first phase's.
+inline constexpr int64_t kBufferFirstStep = int64_t{1} << 40;
+struct FeatureBuffer {
+  torch::Tensor features;  // N x C
+  torch::Tensor targets;   // N x 3 float32
+  int views = 0;           // views read
+  int64_t size() const { return features.defined() ? features.size(0) : 0; }
+};
+FeatureBuffer fill_feature_buffer(Model::Impl& impl, BatchLoader& loader, int views, int batch_size,
+                                  const std::function<bool()>& should_stop);
+
+// The head's steps: Adam (its own, over the head's weights only) on head_batch pixels drawn uniformly, with
+// replacement, from the buffer by `rng`; the loss is the first phase's (eq. 1 soft-clamped at loss_clamp_m).
+class HeadStepRunner {
+ public:
+  HeadStepRunner(Model::Impl& impl, const TrainOptions& options);
+  double step(const FeatureBuffer& buffer, Rng& rng, double learning_rate);  // eq. 1 of the step's pixels, metres
+
+ private:
+  Model::Impl& impl_;
+  const TrainOptions& o_;
+  std::vector<torch::Tensor> params_;
+  std::unique_ptr<torch::optim::Adam> adam_;
+};
+
 // --- Checkpoints -------------------------------------------------------------------------------------------
 
 // Writes checkpoints as sets (checkpoint_set.h): model.json + weights.pt (Model::save, with `extra`),
-// checkpoint.pt (Adam's state) and train_state.json (step, total, options) into a fresh set folder, then
+// checkpoint.pt (Adam's state) and train_state.json (step, total, elapsed seconds, options) into a fresh set
+// folder, then
 // checkpoint.json, which commits it; then the files are linked into the model folder and the previous set
 // (`current_set` at first: the one the run resumed from) is removed. A failed write removes its set and
 // leaves the previous one committed.
 class Checkpointer {
  public:
-  Checkpointer(fs::path out_dir, Json extra, Json options, int64_t total_steps, std::string current_set = "");
-  fs::path save(const Model& model, torch::optim::Adam& adam, int64_t step);  // returns the set's folder
+  Checkpointer(fs::path out_dir, Json extra, Json options, std::string current_set = "");
+  // What train_state.json records beside the options (checkpoint_set.h, TrainState).
+  struct Progress {
+    int64_t step = 0;         // the first phase's steps done (Adam's count)
+    int64_t total_steps = 0;  // the first phase's length as planned now
+    double elapsed_s = 0;     // the run's training seconds so far
+    int64_t head_steps = 0;   // the head phase's steps, once it has finished
+    bool complete = false;    // nothing left to do
+  };
+  fs::path save(const Model& model, torch::optim::Adam& adam, const Progress& progress);  // the set's folder
+  // A key of model.json beside the options (the time budget's record), from the next save on.
+  void set_extra(const std::string& key, Json value) { extra_[key] = std::move(value); }
 
  private:
   fs::path out_;
   Json extra_, options_;
-  int64_t total_;
   std::string current_;
 };
 

@@ -4,6 +4,7 @@
 // the running network). Torch-free interface; the loop lives in trainer.cpp.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -34,6 +35,9 @@ struct TrainRequest {
   // input size need not (fine-tuning at another resolution). Recorded in model.json as "init_model" (not a
   // training option: a config passed on does not carry it). Ignored, with a message, when resuming.
   fs::path init_model;
+  // Seconds on a monotonic clock, read by the loop once per step and around validations and checkpoints
+  // (elapsed times, rates, TrainOptions::minutes' budget); empty: std::chrono::steady_clock. Tests inject one.
+  std::function<double()> clock;
 };
 
 struct ValidationMetrics {
@@ -57,6 +61,8 @@ struct TrainEvent {
   double steps_per_s = 0;
   double elapsed_s = 0;  // training time of this run (resumed runs: since the resume)
   double eta_s = 0;
+  double budget_s = 0;  // TrainOptions::minutes in seconds (0: none); total_steps is then fitted as the run goes
+  double used_s = 0;    // the budget's seconds used so far (with what a resumed run's earlier sessions used)
   ValidationMetrics validation;  // kValidation
   std::string message;           // kMessage, kCheckpoint (path), kFailed (error)
 };
@@ -66,8 +72,8 @@ struct TrainSnapshot {
   int64_t step = 0;
   FrameId frame;         // a fixed validation frame
   cv::Mat color;         // its colour at the input size
-  cv::Mat predicted;     // CV_32FC3 network prediction
-  cv::Mat ground_truth;  // CV_32FC3
+  cv::Mat predicted;     // CV_32FC3 network prediction (at its output resolution)
+  cv::Mat ground_truth;  // CV_32FC3, at the prediction's resolution
   PinholeCamera camera;  // at the input size
   Rigid3 world_from_cam;
 };

@@ -24,7 +24,8 @@ std::string scr_command() { return quote(test::build_dir() / "bin" / "scr"); }
 
 // Training for seconds: 3 steps of a quarter-width network at 64x48 on one thread.
 const char* kTiny =
-    " --steps 3 --input 64x48 --batch 2 --replicas 1 --threads 1 --workers 1 --width 0.25 --validate-every 0"
+    " --preset cpu-table1 --steps 3 --input 64x48 --batch 2 --replicas 1 --threads 1 --workers 1 --width 0.25 "
+    "--validate-every 0"
     " --validation-frames 2 --warmup-steps 1 --log-every 1 --no-cache";
 
 std::pair<int, std::string> run(const std::string& args) { return test::run_capture(scr_command() + args + " 2>&1"); }

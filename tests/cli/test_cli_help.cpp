@@ -129,8 +129,10 @@ TEST(cli, train_print_config_resolves_preset_config_and_flags) {
   const Json paper = print_config("--preset paper");
   const Json printed = print_config("--preset cpu --steps 7 --batch 6 --config '" + config.string() + "'");
   ASSERT_TRUE(cpu.is_object() && paper.is_object() && printed.is_object());
-  EXPECT_NE(cpu.at("width"), paper.at("width"));
-  EXPECT_EQ(printed.at("max_steps"), 7);   // the flag
+  EXPECT_NE(cpu.at("input_width"), paper.at("input_width"));
+  EXPECT_EQ(printed.at("max_steps"), 7);  // the flag
+  EXPECT_EQ(printed.at("minutes"), 0);    // which turns the preset's time budget off
+  EXPECT_GT(cpu.at("minutes").get<double>(), 0.0);
   EXPECT_EQ(printed.at("batch_size"), 6);  // the flag over the config
   EXPECT_EQ(printed.at("device"), "cpu");  // the config's, no flag
   EXPECT_EQ(print_config("--preset cpu --device cuda --config '" + config.string() + "'").at("device"), "cuda");
@@ -160,8 +162,8 @@ TEST(cli, eval_and_localize_output_and_unwritable_dump) {
   test::TempDir dir;
   const fs::path scene = test::small_synthetic_scene("room", 160, 120, 4, 2);
   const fs::path model = dir.path() / "model";
-  auto [trc, ttext] = capture(scr_command() + " train --preset cpu --steps 2 --scene '" + scene.string() + "' --out '" +
-                              model.string() + "'");
+  auto [trc, ttext] = capture(scr_command() + " train --preset cpu-table1 --steps 2 --scene '" + scene.string() +
+                              "' --out '" + model.string() + "'");
   ASSERT_EQ(trc, 0) << ttext;
   const std::string common = " --scene '" + scene.string() + "' --model '" + model.string() + "'";
   auto [erc, etext] = capture(scr_command() + " eval" + common);
@@ -229,8 +231,8 @@ TEST(cli, oracle_and_eval_state_the_ground_truth_they_scored_against) {
   GTEST_SKIP() << "scr was built without LibTorch (SCR_WITH_TORCH=OFF): no scr train or eval";
 #endif
   const fs::path model = dir.path() / "model";
-  auto [trc, ttext] =
-      capture(scr_command() + " train --preset cpu --steps 2 --no-cache" + at + " --out '" + model.string() + "'");
+  auto [trc, ttext] = capture(scr_command() + " train --preset cpu-table1 --steps 2 --no-cache" + at + " --out '" +
+                              model.string() + "'");
   ASSERT_EQ(trc, 0) << ttext;
   const std::string common = at + " --model '" + model.string() + "' --no-cache";
   auto [erc, etext] = capture(scr_command() + " eval" + common + " --out '" + (dir.path() / "e1").string() + "'");

@@ -7,6 +7,10 @@
 
 #include <array>
 #include <cstdio>
+#include <map>
+#include <set>
+#include <utility>
+#include <vector>
 
 #include "common/test_support.h"
 #include "core/json_io.h"
@@ -50,21 +54,37 @@ TEST(cli, every_train_flag_reads_back_into_its_field) {
   const Json absent = Json::parse(text0);
   EXPECT_EQ(absent, paper.to_json()) << "no flag: the struct's defaults (the paper preset is TrainOptions{})";
 
+  // A flag that is valid only beside others (a head phase needs the local network and its length) gets
+  // them too; the keys they set may move.
+  const std::map<std::string, std::vector<std::pair<std::string, std::string>>> companions = {
+      {"buffer_views", {{"architecture", "local"}, {"head_steps", "10"}}}};
   int flags = 0;
   for (const OptionField<TrainOptions>& f : train_option_fields()) {
     if (!*f.flag) continue;
     ++flags;
     const std::string value = other_value(f, paper);
     ASSERT_FALSE(value.empty()) << f.key;
-    auto [rc, text] = capture(scr() + " train --print-config --preset paper --" + f.flag + " " + value + " 2>&1");
-    ASSERT_EQ(rc, 0) << "--" << f.flag << " " << value << ":\n" << text;
+    std::string extra;
+    std::set<std::string> moved = {f.key};
+    if (std::string(f.key) == "epochs") moved.insert("max_steps");
+    if (companions.count(f.key)) {
+      for (const auto& [key, v] : companions.at(f.key)) {
+        const auto* other = find_field(train_option_fields(), key);
+        ASSERT_NE(other, nullptr) << key;
+        extra += std::string(" --") + other->flag + " " + v;
+        moved.insert(key);
+      }
+    }
+    auto [rc, text] =
+        capture(scr() + " train --print-config --preset paper --" + f.flag + " " + value + extra + " 2>&1");
+    ASSERT_EQ(rc, 0) << "--" << f.flag << " " << value << extra << ":\n" << text;
     const Json j = Json::parse(text);
     TrainOptions expected = paper;
     f.set_text(expected, value, f.key);
     EXPECT_EQ(j.at(f.key), f.json(expected)) << "--" << f.flag << " " << value;
     EXPECT_NE(j.at(f.key), absent.at(f.key)) << "--" << f.flag << " did not change " << f.key;
     for (auto it = j.begin(); it != j.end(); ++it) {  // nothing else moved
-      if (it.key() != f.key && !(std::string(f.key) == "epochs" && it.key() == "max_steps")) {
+      if (!moved.count(it.key())) {
         EXPECT_EQ(*it, absent.at(it.key())) << "--" << f.flag << " changed " << it.key();
       }
     }

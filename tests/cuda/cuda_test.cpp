@@ -59,7 +59,7 @@ TrainRequest tiny_request(const fs::path& scene, const fs::path& out, const std:
   TrainRequest req;
   req.scene_dir = scene;
   req.out_dir = out;
-  req.options = TrainOptions::preset_options("cpu");
+  req.options = TrainOptions::preset_options("cpu-table1");
   req.options.width = 0.25;
   req.options.levels = 7;
   req.options.warmup_steps = 10;

@@ -99,7 +99,8 @@ void read_model_json(const uint8_t* data, size_t size) {
 
 void read_train_state(const uint8_t* data, size_t size) {
   const std::string text = text_of(data, size);
-  static const Json options = TrainOptions::preset_options("cpu").to_json();
+  // The seeds were written by the 64x48 Table 1 recipe, which is the cpu-table1 preset now.
+  static const Json options = TrainOptions::preset_options("cpu-table1").to_json();
   each({[&] {
           const std::string where = "fuzz.train_state.json";
           TrainState::from_json(parse_json_text(text, where), where).check_options(options, where);

@@ -130,8 +130,8 @@ TEST(train_crash, sigkill_at_random_points_resumes_a_consistent_set_and_ends_wit
   constexpr int kSteps = 40, kKills = 8;
   const fs::path config = write_config(dir.path(), kSteps, 1);
   auto train = [&](const fs::path& out) {
-    return std::vector<std::string>{"train",      "--scene",  scene.string(),  "--out",
-                                    out.string(), "--config", config.string(), "--resume"};
+    return std::vector<std::string>{"train", "--preset",   "cpu-table1", "--scene",       scene.string(),
+                                    "--out", out.string(), "--config",   config.string(), "--resume"};
   };
   const fs::path reference = dir.path() / "reference", out = dir.path() / "killed";
   const int ref_status = wait_for(spawn_scr(train(reference), dir.path() / "reference.log"));
@@ -243,8 +243,8 @@ TEST(train_crash, sigterm_checkpoints_and_the_folder_admits_one_writer) {
   const fs::path scene = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
   const fs::path config = write_config(dir.path(), 100000, 100000);  // no checkpoint but the stop's
   const fs::path out = dir.path() / "model";
-  std::vector<std::string> args = {"train",      "--scene",  scene.string(), "--out",
-                                   out.string(), "--config", config.string()};
+  std::vector<std::string> args = {"train", "--preset",   "cpu-table1", "--scene",      scene.string(),
+                                   "--out", out.string(), "--config",   config.string()};
   const fs::path log = dir.path() / "run.log";
   const pid_t pid = spawn_scr(args, log);
   auto logged_rows = [&] {  // rows in metrics.jsonl so far

@@ -13,7 +13,7 @@ namespace scr {
 namespace {
 
 TrainOptions small_options() {
-  TrainOptions o = TrainOptions::preset_options("cpu");
+  TrainOptions o = TrainOptions::preset_options("cpu-table1");
   o.width = 0.25;
   o.levels = 5;
   o.replicas = 1;
@@ -86,8 +86,8 @@ TEST(train_parts, a_checkpoint_is_what_start_run_resumes) {
   training::BatchLoader loader(frames, req.options, 0, fresh.model.config().centre, false);
   training::TimeSplit split;
   runner.step(loader.take(), *fresh.adam, 1e-3, split, [](double&) {});
-  training::Checkpointer checkpointer(req.out_dir, Json::object(), req.options.to_json(), 100);
-  EXPECT_EQ(checkpointer.save(fresh.model, *fresh.adam, 1), req.out_dir / "checkpoint-1");
+  training::Checkpointer checkpointer(req.out_dir, Json::object(), req.options.to_json());
+  EXPECT_EQ(checkpointer.save(fresh.model, *fresh.adam, {1, 100, 12.5}), req.out_dir / "checkpoint-1");
   for (const char* f : {"model.json", "weights.pt", "checkpoint.pt", "train_state.json"}) {
     EXPECT_TRUE(fs::exists(req.out_dir / "checkpoint-1" / f)) << f;
     EXPECT_TRUE(fs::equivalent(req.out_dir / f, req.out_dir / "checkpoint-1" / f)) << f;
@@ -98,6 +98,7 @@ TEST(train_parts, a_checkpoint_is_what_start_run_resumes) {
   training::RunStart resumed = training::start_run(req, frames, quiet);
   EXPECT_TRUE(resumed.resumed);
   EXPECT_EQ(resumed.step, 1);
+  EXPECT_EQ(resumed.elapsed_s, 12.5);  // a time budget's spent part goes on from the checkpoint's
   EXPECT_EQ(resumed.checkpoint_set, "checkpoint-1");
   const auto a = fresh.model.impl()->net->parameters(), b = resumed.model.impl()->net->parameters();
   ASSERT_EQ(a.size(), b.size());

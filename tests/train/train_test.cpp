@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <fstream>
+#include <map>
 #include <thread>
 
 #include "common/test_support.h"
@@ -38,8 +40,8 @@ std::vector<TrainEvent> run_session(TrainingSession& s) {
 }
 
 TrainOptions tiny_options() {
-  TrainOptions o = TrainOptions::preset_options("cpu");
-  o.width = 0.25;  // small and on one thread: the tests' runs take seconds
+  TrainOptions o = TrainOptions::preset_options("cpu-table1");  // Table 1's network, a fixed number of steps
+  o.width = 0.25;                                               // small and on one thread: the tests' runs take seconds
   // Table 1's 7 levels, as the tests' thresholds were set with (the preset's 4 at width 0.25 fit the tiny
   // scene more slowly: 150 steps take the loss from 2.62 to 1.65 m, not below 60 %). The precision test
   // below trains the preset's levels.
@@ -884,6 +886,176 @@ TEST(train, init_model_starts_from_its_weights_at_another_input_size) {
 
 namespace scr {
 
+// A time budget ends the run when its time is spent, with a checkpoint, and the schedule fitted to the steps
+// that fit ends at its last rate there. The clock is the test's: 0.05 s each time the loop reads it.
+TEST(train, time_budget_ends_the_run_at_the_budget_with_the_schedules_last_rate) {
+  test::TempDir dir;
+  TrainRequest req;
+  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  req.options = tiny_options();
+  req.options.minutes = 0.05;      // 3 s of the test's clock
+  req.options.max_steps = 100000;  // only the provisional length: the budget decides
+  req.options.checkpoint_every = 1000;
+  req.out_dir = dir.path() / "model";
+  auto reads = std::make_shared<std::atomic<int64_t>>(0);
+  req.clock = [reads] { return 0.05 * static_cast<double>((*reads)++); };
+  TrainingSession s(req);
+  const std::vector<TrainEvent> ev = run_session(s);
+  ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFinished) << ev.back().message;
+  const int64_t steps = ev.back().step;
+  std::vector<const TrainEvent*> logged;
+  for (const TrainEvent& e : ev)
+    if (e.kind == TrainEvent::Kind::kStep) logged.push_back(&e);
+  ASSERT_FALSE(logged.empty());
+  const TrainEvent& last = *logged.back();
+  std::printf("time budget: %lld steps in %.2f s of the test's clock, last rate %.3g\n", static_cast<long long>(steps),
+              last.used_s, last.learning_rate);
+  // Each step reads the clock at least once, so at most 60 fit into the 3 s; the loader and the checkpoint take a
+  // few reads of their own.
+  EXPECT_GT(steps, 20);
+  EXPECT_LE(steps, 60);
+  EXPECT_EQ(last.step, steps);
+  EXPECT_EQ(last.total_steps, steps);
+  EXPECT_DOUBLE_EQ(last.budget_s, 3.0);
+  EXPECT_GE(last.used_s, 3.0);
+  // The last step ran at (about) the schedule's last rate: not above its rate two steps before the end.
+  const TrainOptions& o = req.options;
+  EXPECT_LE(last.learning_rate, o.learning_rate_at(steps - 2, steps, 8) + 1e-12);
+  EXPECT_GE(last.learning_rate, o.learning_rate * o.lr_min_factor - 1e-12);
+  // The checkpoint at the budget: its step, the planned length, the seconds used; model.json records the budget.
+  const Json state = load_json_file(req.out_dir / "train_state.json");
+  EXPECT_EQ(state["step"], steps);
+  EXPECT_EQ(state["total_steps"], steps);
+  EXPECT_GE(state["elapsed_s"].get<double>(), 3.0);
+  const Json model = load_json_file(req.out_dir / "model.json");
+  ASSERT_TRUE(model.contains("budget"));
+  EXPECT_EQ(model["budget"]["minutes"], 0.05);
+  EXPECT_EQ(model["budget"]["steps"], steps);
+  EXPECT_GT(model["budget"]["steps_per_s"].get<double>(), 0.0);
+  EXPECT_EQ(model["train"]["minutes"], 0.05);  // the option, not the steps it led to
+  // A resume of the spent run trains nothing and keeps the model.
+  TrainRequest again = req;
+  again.resume = true;
+  TrainingSession s2(again);
+  const std::vector<TrainEvent> ev2 = run_session(s2);
+  ASSERT_EQ(ev2.back().kind, TrainEvent::Kind::kFinished) << ev2.back().message;
+  EXPECT_EQ(ev2.back().step, steps);
+}
+
+// The cpu preset's local network and head phase, made small: the loss falls, the head phase runs and is
+// recorded, and a run stopped part way and resumed ends with the very model of a run that was not (the same
+// predictions to the bit, the same loss at every logged step).
+TEST(train, local_network_tiny_run_lowers_the_loss_and_resumes_bit_equal) {
+  test::TempDir dir;
+  TrainRequest req;
+  req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
+  req.options = TrainOptions::preset_options("cpu");
+  ASSERT_EQ(req.options.architecture, "local");
+  ASSERT_TRUE(req.options.head_phase());
+  req.options.minutes = 0;  // steps, so that the two runs are the same run
+  req.options.max_steps = 100;
+  req.options.width = 0.25;
+  req.options.input_width = 64;
+  req.options.input_height = 48;
+  req.options.batch_size = 4;
+  req.options.torch_threads = 1;
+  req.options.workers = 1;
+  req.options.precision = "fp32";
+  req.options.warmup_steps = 5;
+  req.options.loss_clamp_m = 0;  // eq. 1 itself: at this scene's 2 m start the soft clamp's pull is weak
+  req.options.log_every = 5;
+  req.options.validate_every = 0;
+  req.options.validation_frames = 4;
+  req.options.checkpoint_every = 1000;
+  req.options.buffer_views = 16;
+  req.options.head_steps = 30;
+  req.options.head_batch = 256;
+  req.options.device = "cpu";
+  req.out_dir = dir.path() / "straight";
+  std::vector<TrainEvent> ev;
+  {
+    TrainingSession s(req);
+    ev = run_session(s);
+  }
+  ASSERT_EQ(ev.back().kind, TrainEvent::Kind::kFinished) << ev.back().message;
+  EXPECT_EQ(ev.back().step, 100 + 30);
+  std::vector<double> first_phase;
+  bool head_message = false;
+  for (const TrainEvent& e : ev) {
+    if (e.kind == TrainEvent::Kind::kStep && e.step <= 100) first_phase.push_back(e.loss);
+    if (e.kind == TrainEvent::Kind::kMessage && e.message.rfind("head phase: 30 steps", 0) == 0) head_message = true;
+  }
+  ASSERT_GE(first_phase.size(), 6u);
+  // The mean of the first and of the last three logged losses (each already a mean over 5 steps).
+  const double first = (first_phase[0] + first_phase[1] + first_phase[2]) / 3;
+  const size_t n = first_phase.size();
+  const double last = (first_phase[n - 1] + first_phase[n - 2] + first_phase[n - 3]) / 3;
+  std::printf("local network: loss %.3f -> %.3f m over 100 steps\n", first, last);
+  EXPECT_LT(last, 0.7 * first);
+  EXPECT_TRUE(head_message);
+  const Json state = load_json_file(req.out_dir / "train_state.json");
+  EXPECT_EQ(state["step"], 100);
+  EXPECT_EQ(state["head_steps"], 30);
+  EXPECT_TRUE(state["complete"].get<bool>());
+
+  TrainRequest again = req;
+  again.out_dir = dir.path() / "resumed";
+  {
+    TrainingSession s(again);
+    s.start();
+    run_until_step(s, 20);
+    if (HasFatalFailure()) return;
+    s.stop();
+    s.wait();
+  }
+  const int64_t stopped_at = load_json_file(again.out_dir / "train_state.json")["step"];
+  EXPECT_LT(stopped_at, 100);
+  EXPECT_FALSE(load_json_file(again.out_dir / "train_state.json")["complete"].get<bool>());
+  again.resume = true;
+  {
+    TrainingSession s(again);
+    const std::vector<TrainEvent> ev2 = run_session(s);
+    ASSERT_EQ(ev2.back().kind, TrainEvent::Kind::kFinished) << ev2.back().message;
+  }
+  std::printf("stopped at step %lld, resumed\n", static_cast<long long>(stopped_at));
+  const Model a = Model::load(req.out_dir, "cpu"), b = Model::load(again.out_dir, "cpu");
+  const Scene scene = Scene::open(req.scene_dir, [] {
+    SceneOptions so;
+    so.width = 64;
+    so.height = 48;
+    return so;
+  }());
+  for (const FrameId& id : scene.frames(Split::kTest)) {
+    const Frame f = scene.load(id);
+    EXPECT_EQ(cv::norm(a.predict(f.color), b.predict(f.color), cv::NORM_INF), 0.0) << id.name();
+  }
+  auto losses = [](const fs::path& metrics) {
+    std::map<int64_t, double> by_step;
+    std::ifstream in(metrics);
+    for (std::string line; std::getline(in, line);) {
+      const Json j = Json::parse(line);
+      if (j.contains("loss")) by_step[j["step"].get<int64_t>()] = j["loss"].get<double>();
+    }
+    return by_step;
+  };
+  // A row is the mean since the last one: the one whose steps straddle the resume covers fewer steps there.
+  std::map<int64_t, double> la = losses(req.out_dir / "metrics.jsonl"), lb = losses(again.out_dir / "metrics.jsonl");
+  for (auto* l : {&la, &lb})
+    for (int64_t k = stopped_at + 1; k <= stopped_at + req.options.log_every; ++k) l->erase(k);
+  EXPECT_GE(la.size(), 15u);
+  EXPECT_EQ(la, lb);
+  // And a resume of the finished run trains nothing.
+  {
+    TrainingSession s(again);
+    const std::vector<TrainEvent> ev3 = run_session(s);
+    ASSERT_EQ(ev3.back().kind, TrainEvent::Kind::kFinished) << ev3.back().message;
+    EXPECT_EQ(ev3.back().step, 100 + 30);
+  }
+  EXPECT_EQ(cv::norm(Model::load(again.out_dir, "cpu").predict(scene.load(scene.frames(Split::kTest)[0]).color),
+                     b.predict(scene.load(scene.frames(Split::kTest)[0]).color), cv::NORM_INF),
+            0.0);
+}
+
 // bf16 training (autocast) learns as fp32 training does on the same tiny run, and records its precision.
 TEST(train, bf16_tiny_run_lowers_the_loss_as_fp32_does) {
   if (!cpu_features().bf16()) GTEST_SKIP() << "this CPU reports no bf16 support (" << cpu_features().describe() << ")";
@@ -927,7 +1099,7 @@ TEST(train, checkpoint_resumes_across_precisions) {
   req.scene_dir = scene;
   req.options = tiny_options();
   req.options.augment = false;
-  req.options.levels = TrainOptions::preset_options("cpu").levels;
+  req.options.levels = TrainOptions::preset_options("cpu-table1").levels;
   req.out_dir = dir.path() / "model";
   double first_loss = 0, last_loss = 0;
   for (auto [precision, steps] : std::vector<std::pair<std::string, int>>{{"bf16", 40}, {"fp32", 80}, {"bf16", 120}}) {
