@@ -59,6 +59,8 @@ void apply_event(TrainingHistory& h, const TrainEvent& e) {
       h.steps_per_s = e.steps_per_s;
       h.eta_s = e.eta_s;
       h.elapsed_s = e.elapsed_s;
+      h.budget_s = e.budget_s;
+      h.used_s = e.used_s;
       ++h.step_events;
       break;
     case K::kValidation: {
@@ -103,8 +105,10 @@ TrainingAction draw_training_panel(const TrainingView& view, TrainOptions& optio
   // Always visible: preset, the run's buttons, progress.
   ImGui::BeginDisabled(view.running);
   ImGui::SetNextItemWidth(90);
-  if (ImGui::Combo("preset", &st.preset, "paper\0cpu\0"))
-    options = TrainOptions::preset_options(st.preset == 0 ? "paper" : "cpu");
+  if (ImGui::Combo("preset", &st.preset, "paper\0cpu\0cpu-table1\0")) {
+    static const char* const names[] = {"paper", "cpu", "cpu-table1"};
+    options = TrainOptions::preset_options(names[st.preset]);
+  }
   ImGui::EndDisabled();
   ImGui::SameLine();
   ImGui::BeginDisabled(view.running || !view.has_scene);
@@ -124,7 +128,15 @@ TrainingAction draw_training_panel(const TrainingView& view, TrainOptions& optio
   const char* state =
       view.running ? (view.paused ? "paused" : "running") : (h.outcome.empty() ? "idle" : h.outcome.c_str());
   ImGui::TextUnformatted(state);
-  if (h.total_steps > 0) {
+  if (h.budget_s > 0) {  // a time budget: the bar is the time; the steps that fit are re-planned as it runs
+    char overlay[128];
+    std::snprintf(overlay, sizeof overlay, "%s of %s   step %lld of about %lld", format_duration(h.used_s).c_str(),
+                  format_duration(h.budget_s).c_str(), static_cast<long long>(h.last_step),
+                  static_cast<long long>(h.total_steps));
+    ImGui::ProgressBar(static_cast<float>(std::min(1.0, h.used_s / h.budget_s)), ImVec2(-1, 0), overlay);
+    ImGui::Text("%.2f it/s   ETA %s   epoch %.1f   elapsed %s", h.steps_per_s, format_duration(h.eta_s).c_str(),
+                h.epoch, format_duration(h.elapsed_s).c_str());
+  } else if (h.total_steps > 0) {
     char overlay[96];
     std::snprintf(overlay, sizeof overlay, "step %lld / %lld", static_cast<long long>(h.last_step),
                   static_cast<long long>(h.total_steps));

@@ -20,6 +20,7 @@ struct TrainingHistory {
   std::vector<double> val_step, val_error_m, val_within;
   int64_t last_step = 0, total_steps = 0;
   double epoch = 0, steps_per_s = 0, eta_s = 0, elapsed_s = 0;
+  double budget_s = 0, used_s = 0;   // a time budget (TrainOptions::minutes) and its seconds used; 0: none
   std::deque<std::string> messages;  // newest last, at most 50
   std::string outcome;               // "", "finished", "stopped", "failed: ..."
   std::string last_checkpoint;
@@ -31,7 +32,7 @@ void apply_event(TrainingHistory& history, const TrainEvent& event);
 // The training tab's own fields; the options it edits are the Studio's shared copy (draw_training_panel's
 // `options`), which the augmentation lab writes too.
 struct TrainingPanelState {
-  int preset = 1;             // 0 paper, 1 cpu (the combo's index)
+  int preset = 1;             // 0 paper, 1 cpu, 2 cpu-table1 (the combo's index)
   char out_dir[1024] = {};    // the model folder the run writes
   bool resume = false;        // continue from out_dir's checkpoint
   bool replace = false;       // a new run may replace the model out_dir holds (scr train --force)

@@ -115,7 +115,9 @@ TEST(studio, training_curves_appear_and_the_model_predicts) {
   fs::path dir = scene(), shot = tmp.path() / "training.png", out = tmp.path() / "model";
   {
     std::ofstream cfg(tmp.path() / "train.json");
-    cfg << R"({"width": 0.25, "input_width": 64, "input_height": 48, "batch_size": 2, "replicas": 1, "max_steps": 12,
+    // The cpu preset's local network and its head phase, small: 12 steps, then 6 head steps on a buffer of 6 views.
+    cfg << R"({"architecture": "local", "width": 0.25, "input_width": 64, "input_height": 48, "batch_size": 2,
+               "replicas": 1, "torch_threads": 1, "max_steps": 12, "buffer_views": 6, "head_steps": 6, "head_batch": 64,
                "warmup_steps": 2, "log_every": 1, "validate_every": 6, "validation_frames": 1,
                "checkpoint_every": 12, "workers": 1, "device": "cpu", "seed": 3})";
   }
@@ -148,7 +150,9 @@ TEST(studio, training_curves_appear_and_the_model_predicts) {
   Model model = Model::load(out, "cpu");
   ui::SceneGeometry g = ui::build_scene_geometry(dir, SceneOptions{}, ui::GeometryOptions{});
   cv::Mat predicted = ui::coords_to_rgb(model.predict(f.color), g.bounds);
-  // The tile shows the 64x48 prediction magnified to the 160x120 tile (nearest texel): compare the same.
+  ASSERT_EQ(model.config().architecture, "local");
+  ASSERT_EQ(model.predict(f.color).cols, 8);  // 64 / 8: the output stride
+  // The tile shows the 8x6 prediction magnified to the 160x120 tile (nearest texel): compare the same.
   cv::Mat magnified;
   cv::resize(predicted, magnified, f.color.size(), 0, 0, cv::INTER_NEAREST);
   cv::Point at;

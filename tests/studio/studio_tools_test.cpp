@@ -167,14 +167,19 @@ TEST(studio, augment_lab_preview_is_the_engines_and_follows_the_sliders) {
                    TrainOptions::preset_options("cpu").augmentation.subpixel_depth_ratio);
   EXPECT_NE(lab["subpixel_depth_ratio"].get<double>(), AugmentOptions{}.subpixel_depth_ratio);  // not the paper's
 
-  // The mix (as training draws it): each tile labelled with the engine's mode for its seed.
-  const Shot mix = shoot(tmp, "mix", "--scene " + dir.string() + " --panel augment --aug-count 8");
+  // The mix (as training draws it; the paper's, since the cpu preset's is 2D alone): each tile labelled with the
+  // engine's mode for its seed.
+  const fs::path mix_config = tmp.path() / "mix.json";
+  save_json_file(mix_config, Json{{"augmentation", {{"p_2d", 0.4}, {"p_3d", 0.5}, {"p_original", 0.1}}}});
+  const Shot mix = shoot(
+      tmp, "mix", "--scene " + dir.string() + " --panel augment --aug-count 8 --train-config " + mix_config.string());
   ASSERT_EQ(mix.state["augment"]["samples"].size(), 8u);
+  AugmentOptions mixed = TrainOptions::preset_options("cpu").augmentation;
+  mixed.p_2d = 0.4, mixed.p_3d = 0.5, mixed.p_original = 0.1;
   std::set<std::string> modes;
   for (int k = 0; k < 8; ++k) {
     Rng rng(ui::preview_sample_seed(1, k));
-    const std::string mode =
-        to_string(sample_augment_params(TrainOptions::preset_options("cpu").augmentation, rng).mode);
+    const std::string mode = to_string(sample_augment_params(mixed, rng).mode);
     EXPECT_EQ(mix.state["augment"]["samples"][k]["mode"], mode) << "sample " << k;
     modes.insert(mode);
   }
@@ -577,7 +582,7 @@ TEST(studio, a_frame_gets_one_pose_from_every_caller) {
   TrainRequest req;
   req.scene_dir = dir;
   req.out_dir = tmp.path() / "model";
-  req.options = TrainOptions::preset_options("cpu");
+  req.options = TrainOptions::preset_options("cpu-table1");
   req.options.width = 0.25;
   req.options.levels = 5;
   req.options.replicas = 1;
