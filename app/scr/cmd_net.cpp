@@ -64,13 +64,12 @@ int cmd_train(int argc, char** argv) {
       "Ctrl-C (SIGINT) or SIGTERM writes a checkpoint and exits; --resume continues (a complete run says so and "
       "trains nothing). One run at a time writes a MODEL_DIR (a second is an error naming the first's PID). cpu "
       "preset: the %s network%s at %dx%d (output stride %d), batch %d on %d thread(s), Adam %.2g with cosine "
-      "decay, %.3g minutes in all (--minutes: the steps fitted to the measured step rate), the last %.3g of them "
-      "the head phase (%d views in the buffer, %d pixels a step), precision %s (this CPU: %s), 2D augmentation "
-      "with colour jitter (docs/training.md).",
+      "decay, %.3g minutes (--minutes: the steps fitted to the measured step rate), precision %s (this CPU: %s), "
+      "2D augmentation with colour jitter; --buffer-views N adds ACE's head phase in the last --head-minutes "
+      "(%.3g) of the budget (docs/training.md).",
       cpu.architecture.c_str(), cpu.batch_norm ? " with BatchNorm" : "", cpu.input_width, cpu.input_height,
       output_stride_of(cpu.architecture), cpu.batch_size, cpu.torch_threads, cpu.learning_rate, cpu.minutes,
-      cpu.head_minutes, cpu.buffer_views, cpu.head_batch, cpu.precision.c_str(),
-      resolve_precision(cpu.precision, "cpu").c_str());
+      cpu.precision.c_str(), resolve_precision(cpu.precision, "cpu").c_str(), cpu.head_minutes);
   args.note(note);
   if (!args.parse(argc, argv)) return 0;
   const TrainOptions o = train_options_from(args);

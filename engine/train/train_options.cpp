@@ -138,9 +138,9 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     // a 60-pixel receptive field: a third of the 192-pixel-high input) at 256x192, BatchNorm, bf16 where the
     // CPU has it, batch 16 on one network of two LibTorch threads, Adam 5e-3 with 100 warm-up steps and a
     // cosine decay, eq. 1 soft-clamped at 0.5 m; 2D augmentation on every sample (scale 0.67-1.5, rotation
-    // +-15 deg, shift +-10 %, ACE's ranges) with colour jitter of +-20 %; the last 4 of the 15 minutes the
-    // head phase: the features of 6000 augmented views in a buffer and the head on 8192 random pixels of it
-    // a step.
+    // +-15 deg, shift +-10 %, ACE's ranges) with colour jitter of +-20 %. No head phase: at equal time it
+    // lost 11 points on redkitchen-dev and did not gain on the room (items 42-44); --buffer-views 6000 turns
+    // it on for the last head_minutes (4) of the budget.
     o.preset = "cpu";
     o.architecture = kLocal;
     o.width = 1.0;
@@ -154,7 +154,7 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     o.max_steps = 0;
     o.epochs = 100;  // the provisional length of the first steps only: the budget decides
     o.minutes = 15;
-    o.buffer_views = 6000;
+    o.buffer_views = 0;  // no head phase (the four below apply where --buffer-views turns it on)
     o.head_minutes = 4;
     o.head_steps = 12000;  // provisional, as the epochs
     o.head_batch = 8192;

@@ -23,13 +23,17 @@ TEST(net, python_reads_a_saved_model_and_predicts_the_same) {
     double width;
     bool batch_norm;
     int levels, w, h;
+    const char* architecture;
   };
   // With BatchNorm (its statistics set away from 0 / 1 below) and without; all levels at a size that is no
-  // multiple of 128 (the crops), a few levels at another.
-  for (const Case& k : {Case{0.25, true, 4, 64, 48}, Case{0.125, false, 7, 53, 37}}) {
-    SCOPED_TRACE(std::to_string(k.levels) + " levels, batch_norm " + std::to_string(k.batch_norm));
+  // multiple of 128 (the crops), a few levels at another; the local network (the cpu preset's).
+  for (const Case& k : {Case{0.25, true, 4, 64, 48, "table1"}, Case{0.125, false, 7, 53, 37, "table1"},
+                        Case{0.25, true, 4, 64, 48, "local"}}) {
+    SCOPED_TRACE(std::string(k.architecture) + ", " + std::to_string(k.levels) + " levels, batch_norm " +
+                 std::to_string(k.batch_norm));
     test::TempDir tmp;
     ModelConfig c;
+    c.architecture = k.architecture;
     c.width = k.width;
     c.batch_norm = k.batch_norm;
     c.levels = k.levels;

@@ -575,24 +575,15 @@ TEST(studio, live_session_gives_the_oracles_results_and_seeks) {
 // the frame's name, so the same frame gets the same pose, bit for bit, from scr eval on all test frames, on a
 // subset, scr localize on the frame's image file, the RANSAC player, the failure inspector (on a subset) and
 // live localisation. (With seeds from a frame's position in the frames run, a subset's frames got other poses.)
-TEST(studio, a_frame_gets_one_pose_from_every_caller) {
+// Trains `options` briefly on a tiny room and checks every caller's pose against scr eval's.
+void expect_one_pose_from_every_caller(const TrainOptions& options) {
   test::TempDir tmp;
   const fs::path dir = test::small_synthetic_scene("room", 160, 120, 8, 6, 21);
   // A model with some signal (the solver must find poses for the comparison to mean anything): a short fit.
   TrainRequest req;
   req.scene_dir = dir;
   req.out_dir = tmp.path() / "model";
-  req.options = TrainOptions::preset_options("cpu-table1");
-  req.options.width = 0.25;
-  req.options.levels = 5;
-  req.options.replicas = 1;
-  req.options.batch_size = 4;
-  req.options.augment = false;
-  req.options.max_steps = 120;
-  req.options.warmup_steps = 10;
-  req.options.validate_every = 0;
-  req.options.validation_frames = 2;
-  req.options.device = "cpu";
+  req.options = options;
   {
     TrainingSession session(req);
     session.start();
@@ -685,6 +676,42 @@ TEST(studio, a_frame_gets_one_pose_from_every_caller) {
   }
   EXPECT_TRUE(live.finished()) << live.error();
   EXPECT_EQ(seen, live.frame_count());
+}
+
+TEST(studio, a_frame_gets_one_pose_from_every_caller) {
+  TrainOptions o = TrainOptions::preset_options("cpu-table1");
+  o.width = 0.25;
+  o.levels = 5;
+  o.replicas = 1;
+  o.batch_size = 4;
+  o.augment = false;
+  o.max_steps = 120;
+  o.warmup_steps = 10;
+  o.validate_every = 0;
+  o.validation_frames = 2;
+  o.device = "cpu";
+  expect_one_pose_from_every_caller(o);
+}
+
+// The same for the local network of the cpu preset (its output at stride 8: 20x15 points a frame here).
+TEST(studio, a_frame_gets_one_pose_from_every_caller_with_the_local_network) {
+  TrainOptions o = TrainOptions::preset_options("cpu");
+  o.minutes = 0;
+  o.buffer_views = 0;  // phase 1 alone: the head phase changes the weights, not the pipeline
+  o.width = 0.5;
+  o.input_width = 160;
+  o.input_height = 120;
+  o.batch_size = 4;
+  o.augment = false;
+  o.max_steps = 150;
+  o.learning_rate = 2e-3;
+  o.loss_clamp_m = 0;
+  o.warmup_steps = 10;
+  o.validate_every = 0;
+  o.validation_frames = 2;
+  o.precision = "fp32";
+  o.device = "cpu";
+  expect_one_pose_from_every_caller(o);
 }
 
 }  // namespace scr

@@ -100,7 +100,7 @@ TEST(train, time_budget_is_an_option_of_the_config_and_not_a_step_count) {
   EXPECT_EQ(o.minutes, 12.5);
   EXPECT_TRUE(has(error_of([&] { o.merge_json({{"minutes", -1}}, "c.json"); }), "minutes"));
   // The head phase's part must fit inside the budget.
-  EXPECT_TRUE(has(error_of([&] { o.merge_json({{"minutes", 3}}, "c.json"); }), "head_minutes"));
+  EXPECT_TRUE(has(error_of([&] { o.merge_json({{"minutes", 3}, {"buffer_views", 100}}, "c.json"); }), "head_minutes"));
   // A run length in steps or epochs without minutes of its own turns the preset's budget off.
   TrainOptions by_steps = TrainOptions::preset_options("cpu");
   by_steps.merge_json({{"max_steps", 50}}, "c.json");

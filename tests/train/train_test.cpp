@@ -951,7 +951,6 @@ TEST(train, local_network_tiny_run_lowers_the_loss_and_resumes_bit_equal) {
   req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
   req.options = TrainOptions::preset_options("cpu");
   ASSERT_EQ(req.options.architecture, "local");
-  ASSERT_TRUE(req.options.head_phase());
   req.options.minutes = 0;  // steps, so that the two runs are the same run
   req.options.max_steps = 100;
   req.options.width = 0.25;
