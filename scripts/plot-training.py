@@ -57,7 +57,7 @@ def main():
                  title=f"validation: {n} test frames, network + RANSAC/PnP")
     ax_err.set(xlabel=xlabel, ylabel="median coordinate error (cm)", yscale="log",
                title="median scene-coordinate error")
-    ax_err.set_yticks([5, 10, 20, 50])
+    ax_err.set_yticks([2, 3, 5, 10, 20, 50])
     ax_err.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
     ax_err.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     for ax in (ax_share, ax_err):
