@@ -197,7 +197,7 @@ else
   step synth 60 run_scr "$scr" synth --preset room --seed 1 --out "$scene" --force
 fi
 train_step() {
-  local recipe=(--preset cpu --config "$root/scripts/gpu/room-recipe.json" --device "$device")
+  local recipe=(--preset cpu-table1 --config "$root/scripts/gpu/room-recipe.json" --device "$device")
   [ "$smoke" = 1 ] && recipe+=(--width 0.25 --batch 4 --workers 2 --precision auto)
   rm -rf "$model"
   local probe=100 reserve=50 steps rate
