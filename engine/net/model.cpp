@@ -39,13 +39,16 @@ std::string resolve_precision(const std::string& name, const std::string& device
   if (name == "auto") return cpu.bf16() ? "bf16" : "fp32";
   if (!cpu.bf16())
     throw Error(std::string("precision bf16: this CPU reports neither avx512_bf16 nor amx_bf16") +
-                (cpu.known ? " in /proc/cpuinfo" : " (/proc/cpuinfo could not be read)") +
+                (!cpu.hidden_by.empty() ? " (" + cpu.hidden_by + ")"
+                 : cpu.known            ? std::string(" in /proc/cpuinfo")
+                                        : std::string(" (/proc/cpuinfo could not be read)")) +
                 ", so LibTorch would emulate bf16 slowly; use --precision fp32 or auto");
   return "bf16";
 }
 
 std::string describe_precision(const std::string& asked, const std::string& resolved, const CpuFeatures& cpu) {
   if (asked != "auto") return resolved + " (asked for)";
+  if (!cpu.bf16() && !cpu.hidden_by.empty()) return resolved + " (auto: the CPU's " + cpu.hidden_by + ")";
   return resolved + " (auto: the CPU reports " + (cpu.bf16() ? cpu.describe() : "no bf16 support") + ")";
 }
 

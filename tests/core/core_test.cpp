@@ -276,4 +276,28 @@ TEST(core, cpu_flags_name_bf16_support) {
   EXPECT_FALSE(unknown.bf16());
 }
 
+// oneDNN's ISA cap hides what it keeps oneDNN from using, so that the project's choices (precision auto) follow
+// the kernels LibTorch will run.
+TEST(core, an_isa_cap_hides_the_bf16_features_it_keeps_onednn_from) {
+  const CpuFeatures spr = parse_cpu_flags("flags : avx512f amx_tile amx_bf16 avx512_bf16\n");
+  const CpuFeatures avx2 = limit_to_isa(spr, "avx2", "ONEDNN_MAX_CPU_ISA");
+  EXPECT_FALSE(avx2.bf16());
+  EXPECT_TRUE(avx2.known);
+  EXPECT_EQ(avx2.describe(), "none (avx512_bf16 amx_bf16 hidden by ONEDNN_MAX_CPU_ISA=avx2)");
+  const CpuFeatures core = limit_to_isa(spr, "AVX512_CORE_VNNI", "DNNL_MAX_CPU_ISA");
+  EXPECT_FALSE(core.bf16());
+  const CpuFeatures bf16 = limit_to_isa(spr, "AVX512_CORE_BF16", "ONEDNN_MAX_CPU_ISA");
+  EXPECT_TRUE(bf16.avx512_bf16);
+  EXPECT_FALSE(bf16.amx_bf16);
+  EXPECT_EQ(bf16.describe(), "avx512_bf16 (amx_bf16 hidden by ONEDNN_MAX_CPU_ISA=AVX512_CORE_BF16)");
+  for (const char* keeps : {"ALL", "AVX512_CORE_AMX", "", "NOT_AN_ISA"}) {
+    const CpuFeatures all = limit_to_isa(spr, keeps, "ONEDNN_MAX_CPU_ISA");
+    EXPECT_TRUE(all.avx512_bf16 && all.amx_bf16) << keeps;
+    EXPECT_EQ(all.hidden_by, "") << keeps;
+  }
+  // A CPU without bf16 has nothing to hide.
+  const CpuFeatures zen3 = limit_to_isa(parse_cpu_flags("flags : avx2\n"), "AVX2", "ONEDNN_MAX_CPU_ISA");
+  EXPECT_EQ(zen3.describe(), "none");
+}
+
 }  // namespace scr
