@@ -10,15 +10,20 @@
 # folder looked at (default /usr/share/doc/libimgui-dev/examples/backends).
 #   scripts/install-deps.sh --slurm  also Slurm and munge, for the test of `scr bench scenes --slurm` on a
 #                                    one-node cluster (scripts/slurm-local.sh; scripts/test.sh asks for them)
+#   scripts/install-deps.sh --tests  also what only tests need: python3-torch, with which
+#                                    net.python_reads_a_saved_model_and_predicts_the_same runs scripts/scr_model.py
+#                                    against LibTorch's own prediction (scripts/test.sh asks for it)
 set -euo pipefail
 
 gui=1
 slurm=0
+tests=0
 for arg in "$@"; do
   case "$arg" in
     --no-gui) gui=0 ;;
     --slurm) slurm=1 ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    --tests) tests=1 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "install-deps.sh: unknown argument '$arg'" >&2; exit 2 ;;
   esac
 done
@@ -28,11 +33,15 @@ pkgs=(build-essential cmake pkg-config ccache git clang-format
       zlib1g-dev python3-numpy)
 # libopenblas0-openmp: LibTorch's CPU convolutions (backward) call BLAS; without it Debian falls back to the
 # reference libblas and training is ~10x slower (docs/training.md).
-# python3-numpy: the export tests read the PLY and TUM files back with numpy too (docs/exports.md). Not
-# installed: python3-torch (about 160 MB with its dependencies), which net.python_reads_a_saved_model_... needs.
+# python3-numpy: the export tests read the PLY and TUM files back with numpy too (docs/exports.md).
 if [ "$gui" = 1 ]; then
   # x11-xserver-utils: xrdb, with which a GUI test sets Xft.dpi (the monitor's scale) on its Xvfb server.
   pkgs+=(libglfw3-dev libimgui-dev libgl-dev libgl1-mesa-dri xvfb xauth x11-xserver-utils)
+fi
+if [ "$tests" = 1 ]; then
+  # Debian's PyTorch (1.13, the same release as libtorch-dev; about 160 MB with its dependencies): the test of
+  # scripts/scr_model.py, the reader of saved models for Python users.
+  pkgs+=(python3-torch)
 fi
 if [ "$slurm" = 1 ]; then
   # slurmctld, slurmd and the client commands (sbatch, squeue), munge for their authentication. Installing

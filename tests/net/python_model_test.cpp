@@ -17,7 +17,8 @@ namespace {
 TEST(net, python_reads_a_saved_model_and_predicts_the_same) {
   const std::string python = test::python_with("torch, numpy");
   if (python.empty())
-    GTEST_SKIP() << "python3 with torch and numpy not installed (apt-get install python3-torch python3-numpy)";
+    GTEST_SKIP() << "python3 with torch and numpy not installed (scripts/install-deps.sh --tests installs them; "
+                    "scripts/test.sh asks for it)";
   const fs::path script = fs::path(SCR_SOURCE_DIR) / "scripts" / "scr_model.py";
   struct Case {
     double width;
