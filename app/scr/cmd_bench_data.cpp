@@ -11,6 +11,7 @@
 #include "core/json_io.h"
 #include "core/log.h"
 #include "data/consistency.h"
+#include "data/frame_store.h"
 #include "data/image_io.h"
 #include "data/scene.h"
 #include "data/synth.h"
@@ -24,7 +25,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 int cmd_bench_data(int argc, char** argv) {
   Args args("bench data",
-            "Scene-coordinate throughput (frames/s, cold and cached) and cross-frame consistency of the ground truth.");
+            "Scene-coordinate throughput (frames/s, cold and cached), the coordinate cache's bytes an entry, the "
+            "training frames' rate from memory and read again, and cross-frame consistency of the ground truth.");
   args.option("scene", "DIR", "scene to measure (default: a 640x480 synthetic room rendered into a temporary folder)")
       .option("frames", "N", "frames to load for the throughput figures", "40")
       .option("gaps", "LIST", "frame gaps of the consistency pairs (comma-separated)", "3,10,20,39")
@@ -69,14 +71,36 @@ int cmd_bench_data(int argc, char** argv) {
     return n / seconds_since(t0);
   };
   double fps_cold = run(cold), fps_fill = run(cached), fps_cached = run(cached);
+  // The cache's entries (compact: 3 bytes a pixel and the key) and the training frames' two sources
+  // (data/frame_store.h): kept in memory (expand only) and read again (colour decode plus a cache entry).
+  int64_t entry_bytes = 0, entries = 0;
+  for (const auto& e : fs::recursive_directory_iterator(so.cache_dir))
+    if (e.is_regular_file()) entry_bytes += static_cast<int64_t>(e.file_size()), ++entries;
+  const std::vector<FrameId> first(frames.begin(), frames.begin() + n);
+  const FrameStore kept(cached, first, int64_t{1} << 40), unkept(cached, first, 0);
+  auto run_store = [&](const FrameStore& store) {
+    auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < n; ++i) store.frame(i);
+    return n / seconds_since(t0);
+  };
+  const double fps_memory = run_store(kept), fps_reread = run_store(unkept);
   PinholeCamera cam = cold.camera();
+  const double entry_mb = entries ? entry_bytes / double(entries) / (1 << 20) : 0;
+  const double frame_mb = kept.bytes_per_frame() / double(1 << 20);
   std::printf("scene-coordinate throughput, %dx%d, %d frames, one thread:\n", cam.width, cam.height, n);
   std::printf(
       "  cold (no cache)        %7.1f frames/s\n  cold + cache write     %7.1f frames/s\n  cached                 "
       "%7.1f frames/s\n",
       fps_cold, fps_fill, fps_cached);
+  std::printf("coordinate cache: %.3f MB an entry (%lld entries)\n", entry_mb, static_cast<long long>(entries));
+  std::printf("training frames (FrameStore), %.3f MB a frame in memory:\n", frame_mb);
+  std::printf("  kept in memory         %7.1f frames/s\n  read again (cache)     %7.1f frames/s\n", fps_memory,
+              fps_reread);
   out["throughput"] = {{"width", cam.width},   {"height", cam.height},      {"frames", n},
                        {"cold_fps", fps_cold}, {"cold_fill_fps", fps_fill}, {"cached_fps", fps_cached}};
+  out["cache"] = {{"entry_bytes", entries ? entry_bytes / entries : 0}, {"entries", entries}};
+  out["frame_store"] = {
+      {"bytes_per_frame", kept.bytes_per_frame()}, {"memory_fps", fps_memory}, {"read_again_fps", fps_reread}};
 
   // Cross-frame consistency for both registration modes.
   std::vector<int> gaps;

@@ -8,20 +8,10 @@
 namespace scr {
 namespace {
 constexpr char kMagic[4] = {'S', 'C', 'R', 'C'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;  // 1: float32 XYZ (coords-v2)
 }  // namespace
 
-std::optional<cv::Mat> CoordinateCache::get(const fs::path& relative, const std::string& key) const {
-  if (!enabled()) return std::nullopt;
-  fs::path path = root_ / relative;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return std::nullopt;
-  std::vector<uint8_t> bytes;
-  try {
-    bytes = read_file_bytes(path);
-  } catch (const Error&) {
-    return std::nullopt;
-  }
+std::optional<CompactCoords> CoordinateCache::parse(const std::vector<uint8_t>& bytes, const std::string& key) {
   size_t off = 0;
   auto read_u32 = [&](uint32_t& v) {
     if (off + 4 > bytes.size()) return false;
@@ -32,21 +22,39 @@ std::optional<cv::Mat> CoordinateCache::get(const fs::path& relative, const std:
   uint32_t version = 0, key_len = 0, w = 0, h = 0;
   if (bytes.size() < 4 || std::memcmp(bytes.data(), kMagic, 4) != 0) return std::nullopt;
   off = 4;
-  if (!read_u32(version) || version != kVersion || !read_u32(key_len) || off + key_len > bytes.size())
+  if (!read_u32(version) || version != kVersion || !read_u32(key_len) || key_len > bytes.size() - off)
     return std::nullopt;
   if (std::string(bytes.begin() + off, bytes.begin() + off + key_len) != key) return std::nullopt;
   off += key_len;
-  if (!read_u32(w) || !read_u32(h)) return std::nullopt;
-  size_t data_bytes = static_cast<size_t>(w) * h * 3 * sizeof(float);
-  if (off + data_bytes != bytes.size()) return std::nullopt;  // truncated entry: treat as a miss
-  cv::Mat coords(static_cast<int>(h), static_cast<int>(w), CV_32FC3);
-  std::memcpy(coords.data, bytes.data() + off, data_bytes);
-  return coords;
+  // No pixels is no entry (found by fuzz_coord_cache: memcpy from a null pointer); 32768 a side is the most.
+  if (!read_u32(w) || !read_u32(h) || w < 1 || h < 1 || w > 1u << 15 || h > 1u << 15) return std::nullopt;
+  const size_t pixels = static_cast<size_t>(w) * h;
+  if (bytes.size() - off != pixels * 3) return std::nullopt;  // truncated entry: treat as a miss
+  CompactCoords c;
+  c.width = static_cast<int>(w);
+  c.height = static_cast<int>(h);
+  c.depth.resize(pixels);
+  std::memcpy(c.depth.data(), bytes.data() + off, pixels * 2);
+  c.offset.assign(bytes.begin() + static_cast<std::ptrdiff_t>(off + pixels * 2), bytes.end());
+  return c;
 }
 
-void CoordinateCache::put(const fs::path& relative, const std::string& key, const cv::Mat& coords) const {
+std::optional<CompactCoords> CoordinateCache::get(const fs::path& relative, const std::string& key) const {
+  if (!enabled()) return std::nullopt;
+  fs::path path = root_ / relative;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return std::nullopt;
+  try {
+    return parse(read_file_bytes(path), key);
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
+
+void CoordinateCache::put(const fs::path& relative, const std::string& key, const CompactCoords& coords) const {
   if (!enabled()) return;
-  CV_Assert(coords.type() == CV_32FC3 && coords.isContinuous());
+  const size_t pixels = static_cast<size_t>(coords.width) * coords.height;
+  CV_Assert(coords.depth.size() == pixels && coords.offset.size() == pixels);
   std::vector<uint8_t> out(kMagic, kMagic + 4);
   auto put_u32 = [&](uint32_t v) {
     uint8_t b[4];
@@ -56,10 +64,11 @@ void CoordinateCache::put(const fs::path& relative, const std::string& key, cons
   put_u32(kVersion);
   put_u32(static_cast<uint32_t>(key.size()));
   out.insert(out.end(), key.begin(), key.end());
-  put_u32(static_cast<uint32_t>(coords.cols));
-  put_u32(static_cast<uint32_t>(coords.rows));
-  const uint8_t* data = coords.ptr<uint8_t>();
-  out.insert(out.end(), data, data + coords.total() * coords.elemSize());
+  put_u32(static_cast<uint32_t>(coords.width));
+  put_u32(static_cast<uint32_t>(coords.height));
+  const auto* depth = reinterpret_cast<const uint8_t*>(coords.depth.data());
+  out.insert(out.end(), depth, depth + pixels * 2);
+  out.insert(out.end(), coords.offset.begin(), coords.offset.end());
   try {
     write_file_atomic(root_ / relative, out.data(), out.size());
   } catch (const Error& e) {

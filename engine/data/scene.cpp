@@ -25,22 +25,7 @@ std::string file_stamp(const fs::path& p) {
 }
 
 PinholeCamera parse_intrinsics_file(const fs::path& path, PinholeCamera base) {
-  std::istringstream in(read_file_text(path));
-  double fx, fy, cx, cy;
-  if (!(in >> fx >> fy >> cx >> cy)) fail(path.string(), "expected four numbers: fx fy cx cy (pixels)");
-  // The bounds of a scene config's camera (scene_config.cpp): focal lengths in [1, 1e6] px, principal point in
-  // [-1e5, 1e5] px. 1e300 or inf would give no valid pixel and "nan cm" further on.
-  if (!(fx >= 1 && fx <= 1e6 && fy >= 1 && fy <= 1e6))
-    fail(path.string(),
-         "focal lengths must be in [1, 1000000] px, found fx " + format_number(fx) + ", fy " + format_number(fy));
-  if (!(cx >= -1e5 && cx <= 1e5 && cy >= -1e5 && cy <= 1e5))
-    fail(path.string(), "principal point must be in [-100000, 100000] px, found cx " + format_number(cx) + ", cy " +
-                            format_number(cy));
-  base.fx = fx;
-  base.fy = fy;
-  base.cx = cx;
-  base.cy = cy;
-  return base;
+  return parse_intrinsics_text(read_file_text(path), path.string(), base);
 }
 
 }  // namespace
@@ -133,7 +118,7 @@ Scene Scene::open(const fs::path& dir, const SceneOptions& options) {
 
   if (options.use_cache) {
     fs::path root = options.cache_dir.empty() ? default_cache_dir() : options.cache_dir;
-    s.cache_ = CoordinateCache(root / "coords-v2" / hex64(fnv1a64(s.dir_.string())));
+    s.cache_ = CoordinateCache(root / "coords-v3" / hex64(fnv1a64(s.dir_.string())));
   }
   return s;
 }
@@ -254,10 +239,12 @@ std::string Scene::cache_key(const FrameId&, const FrameRecord& r, const Pinhole
   return key.str();
 }
 
-Frame Scene::load(const FrameId& id) const {
+Frame Scene::load(const FrameId& id) const { return expand(load_compact(id)); }
+
+CompactFrame Scene::load_compact(const FrameId& id) const {
   const FrameRecord r = record(id);
   const FramePaths& p = r.paths;
-  Frame f;
+  CompactFrame f;
   f.id = id;
   PinholeCamera full = full_camera(id);
   PinholeCamera out = options_.width ? full.scaled_to(options_.width, options_.height) : full;
@@ -285,14 +272,8 @@ Frame Scene::load(const FrameId& id) const {
                  id.sequence / (id.stem() + ".bin");
   if (cache_.enabled()) {
     key = cache_key(id, r, out);
-    if (auto hit = cache_.get(rel, key); hit && hit->cols == out.width && hit->rows == out.height) {
-      f.coords = *hit;
-      f.mask.create(out.height, out.width, CV_8UC1);
-      for (int v = 0; v < out.height; ++v) {
-        const cv::Vec3f* c = f.coords.ptr<cv::Vec3f>(v);
-        uint8_t* m = f.mask.ptr<uint8_t>(v);
-        for (int u = 0; u < out.width; ++u) m[u] = std::isnan(c[u][0]) ? 0 : 255;
-      }
+    if (auto hit = cache_.get(rel, key); hit && hit->width == out.width && hit->height == out.height) {
+      f.coords = std::move(*hit);
       return f;
     }
   }
@@ -303,8 +284,12 @@ Frame Scene::load(const FrameId& id) const {
   } catch (const Error& e) {
     fail(p.depth.string(), e.what());
   }
-  f.coords = ci.coords;
-  f.mask = ci.mask;
+  CompactLoss loss;
+  f.coords = compact_coords(ci.coords, f.world_from_cam, out, &loss);
+  if (loss.dropped > 0 || loss.clamped > 0)
+    log_warn(p.depth.string(), ": ", loss.dropped,
+             " scene coordinate(s) behind the camera or beyond 16.38 m left out, ", loss.clamped,
+             " more than 0.5 px off their pixel's centre kept with the offset clamped");
   if (cache_.enabled()) cache_.put(rel, key, f.coords);
   return f;
 }

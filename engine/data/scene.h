@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "data/compact_coords.h"
 #include "data/coordinate_cache.h"
 #include "data/frame.h"
 #include "data/pose_list.h"
@@ -87,8 +88,11 @@ class Scene {
   // "rgb/1305031102.175304.png"): the image name of pose files (pose_list.h) and of scr eval's poses.txt.
   std::string image_name(const FrameId& id) const;
 
-  // The whole frame at the output resolution. Throws scr::Error naming the file and the problem.
+  // The whole frame at the output resolution. Throws scr::Error naming the file and the problem. Its coordinates
+  // are those of load_compact (compact_coords.h: 1/4 mm, 1/16 px), cached or not.
   Frame load(const FrameId& id) const;
+  // The same in the compact form training holds in memory (expand() gives load()'s frame).
+  CompactFrame load_compact(const FrameId& id) const;
   // As load(), but with skip_bad_frames a failure is logged as a warning and nothing is returned.
   std::optional<Frame> load_or_skip(const FrameId& id) const;
   // Only the colour camera's pose (cheap), and only the raw depth image (CV_16UC1, depth camera).

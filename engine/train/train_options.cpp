@@ -69,6 +69,9 @@ const std::vector<OptionField<TrainOptions>>& train_option_fields() {
       bool_field<T>("augment", "", &T::augment, "2D / 3D augmentation (scr train --no-augment turns it off)"),
       int_field<T>("workers", "workers", "", 1, 256, &T::workers, "data / augmentation threads"),
       int_field<T>("prefetch", "prefetch", "", 1, 1024, &T::prefetch, "batches prepared ahead of the optimiser"),
+      int_field<T>("frame_memory_mb", "frame-memory", "MB", 0, 100000000, &T::frame_memory_mb,
+                   "memory for the training frames kept resident, MB; the others are read from the scene and "
+                   "the coordinate cache at each use (0: an eighth of the machine's memory, at most 2048)"),
       int_field<T>("torch_threads", "threads", "", 0, 1024, &T::torch_threads,
                    "LibTorch intra-op threads (0 = its default)"),
       int_field<T>("replicas", "replicas", "", 1, 64, &T::replicas,

@@ -77,11 +77,16 @@ struct TrainOptions {
   AugmentOptions augmentation;  // ranges and mix (paper defaults)
   int workers = 2;              // data-loading / augmentation threads
   int prefetch = 4;             // batches prepared ahead of the optimiser
-  int torch_threads = 0;        // LibTorch intra-op threads; 0 = its default
-  int replicas = 1;             // data parallel on the CPU: this many copies of the network, each on its
-                                // own thread with its share of the batch, gradients summed into one
-                                // Adam step (1 = none; BatchNorm statistics are per share;
-                                // ignored on cuda)
+  // Memory for the training frames kept resident (compact: the colour plus 3 bytes a pixel of coordinates,
+  // 1.84 MB a frame at 640x480); the others are read from the scene and the coordinate cache at each use
+  // (data/frame_store.h). It changes memory and speed, never a result. 0 = an eighth of the machine's
+  // memory, at most 2048 MB.
+  int frame_memory_mb = 0;
+  int torch_threads = 0;  // LibTorch intra-op threads; 0 = its default
+  int replicas = 1;       // data parallel on the CPU: this many copies of the network, each on its
+                          // own thread with its share of the batch, gradients summed into one
+                          // Adam step (1 = none; BatchNorm statistics are per share;
+                          // ignored on cuda)
   // Monitoring and safety.
   int log_every = 20;           // steps between metrics-log lines
   int validate_every = 500;     // steps between validations (also one at the end); 0 = only at the end

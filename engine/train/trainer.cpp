@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "core/memory.h"
 #include "core/option_fields.h"
 #include "core/progress.h"
 #include "core/text.h"
@@ -91,8 +92,9 @@ void TrainingSession::run(Job& job) {
   so.height = o.input_height;
   Scene scene = Scene::open(request_.scene_dir, so);
   message("ground truth: " + scene.ground_truth().label());
-  const std::vector<Frame> frames = load_training_frames(scene, should_stop, message);
-  if (frames.empty()) return;  // stopped while loading
+  const std::unique_ptr<FrameStore> store = load_training_frames(scene, o, should_stop, message);
+  if (store->stopped()) return;  // stopped while loading
+  const FrameStore& frames = *store;
   const int64_t n_frames = static_cast<int64_t>(frames.size());
   int64_t total = o.total_steps(n_frames);
 
@@ -382,6 +384,18 @@ void TrainingSession::run(Job& job) {
         metrics,
         {{"step", step + head_steps}, {"elapsed_s", session_s}, {"budget", budget_record(session_s, head_steps)}});
   }
+  // The process's peak resident memory (the frames kept, the step, LibTorch's pools), in the log and the metrics.
+  const int64_t peak = peak_resident_bytes();
+  message("peak resident memory " + format_fixed(peak / double(1 << 30), "%.2f") + " GB (" +
+          std::to_string(frames.resident_frames()) + " of " + std::to_string(frames.size()) +
+          " training frames in memory, " + std::to_string(frames.reads()) + " frame reads from disk)");
+  append_line(metrics, {{"step", step + head_steps},
+                        {"memory",
+                         {{"peak_resident_bytes", peak},
+                          {"resident_frames", frames.resident_frames()},
+                          {"frames", frames.size()},
+                          {"frame_bytes_resident", frames.resident_bytes()},
+                          {"frame_reads", frames.reads()}}}});
   TrainEvent done;
   done.kind = stopped ? TrainEvent::Kind::kStopped : TrainEvent::Kind::kFinished;
   done.step = step + head_steps;

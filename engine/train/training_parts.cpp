@@ -1,5 +1,6 @@
 #include "train/training_parts.h"
 
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <fstream>
@@ -7,39 +8,46 @@
 #include <sstream>
 
 #include "core/log.h"
+#include "core/progress.h"
+#include "core/text.h"
 #include "net/torch_compat.h"
 #include "reloc/relocalizer.h"
 #include "train/checkpoint_set.h"
 
 namespace scr::training {
 
-std::vector<Frame> load_training_frames(const Scene& scene, const std::function<bool()>& should_stop,
-                                        const MessageFn& message) {
+std::unique_ptr<FrameStore> load_training_frames(const Scene& scene, const TrainOptions& o,
+                                                 const std::function<bool()>& should_stop, const MessageFn& message) {
   const auto& ids = scene.frames(Split::kTrain);
+  const int64_t budget =
+      o.frame_memory_mb > 0 ? static_cast<int64_t>(o.frame_memory_mb) << 20 : default_frame_memory_bytes();
   message("loading " + std::to_string(ids.size()) + " training frames at " + std::to_string(scene.options().width) +
           "x" + std::to_string(scene.options().height));
-  std::vector<Frame> frames;
-  for (const FrameId& id : ids) {
-    if (should_stop()) return {};
-    if (auto f = scene.load_or_skip(id)) frames.push_back(std::move(*f));
-  }
-  if (frames.empty()) fail(scene.dir().string(), "no usable training frames");
-  return frames;
-}
-
-Eigen::Vector3d mean_coordinate(const std::vector<Frame>& frames) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  double n = 0;
-  for (const Frame& f : frames)
-    for (int v = 0; v < f.coords.rows; v += 2)
-      for (int u = 0; u < f.coords.cols; u += 2) {
-        const cv::Vec3f& c = f.coords.at<cv::Vec3f>(v, u);
-        if (std::isnan(c[0])) continue;
-        sum += Eigen::Vector3d(c[0], c[1], c[2]);
-        n += 1;
-      }
-  if (n == 0) throw Error("training frames have no valid scene coordinates");
-  return sum / n;
+  // Progress with an estimate of the time left, every tenth of a long load (the first run of a scene
+  // registers every frame; later ones read the cache).
+  const auto t0 = std::chrono::steady_clock::now();
+  size_t next_tenth = 1;
+  auto progress = [&](size_t done, size_t all) {
+    if (all < 200 || done == 0 || done >= all || done * 10 < next_tenth * all) return;
+    next_tenth = done * 10 / all + 1;
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    message("loading training frames: " + std::to_string(done) + " of " + std::to_string(all) + " in " +
+            format_duration(s) + ", about " + format_duration(s * (all - done) / done) + " left");
+  };
+  auto store = std::make_unique<FrameStore>(scene, ids, budget, should_stop, progress);
+  if (store->stopped()) return store;
+  if (store->size() == 0) fail(scene.dir().string(), "no usable training frames");
+  const auto mb = [](int64_t bytes) { return format_fixed(bytes / double(1 << 20), "%.0f") + " MB"; };
+  message(std::to_string(store->resident_frames()) + " of " + std::to_string(store->size()) +
+          " training frames in memory (" + mb(store->resident_bytes()) + " of the " + mb(budget) + " budget" +
+          (o.frame_memory_mb > 0 ? "" : ", the default: an eighth of this machine's memory, at most 2 GB") + "; " +
+          format_fixed(store->bytes_per_frame() / double(1 << 20), "%.2f") + " MB a frame)" +
+          (store->resident_frames() < store->size() ? "; the others are read from the scene and the coordinate cache "
+                                                      "at each use"
+                                                    : ""));
+  if (store->resident_frames() < store->size() && !scene.options().use_cache)
+    message("the coordinate cache is off (--no-cache): frames not in memory are registered again at each use");
+  return store;
 }
 
 void prepare_model_folder(const TrainRequest& request, const MessageFn& message) {
@@ -84,7 +92,7 @@ void check_optimizer_state(torch::optim::Adam& adam, net::CoordNet& net, int64_t
   }
 }
 
-RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames, const MessageFn& message) {
+RunStart start_run(const TrainRequest& request, const FrameStore& frames, const MessageFn& message) {
   const TrainOptions& o = request.options;
   const fs::path& out = request.out_dir;
   const Json options_json = o.to_json();
@@ -162,7 +170,7 @@ RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames
     mc.levels = o.levels;
     mc.input_width = o.input_width;
     mc.input_height = o.input_height;
-    mc.centre = mean_coordinate(frames);
+    mc.centre = frames.mean_coordinate();
     start.model = Model::create(mc, o.device, o.seed);
   }
   make_adam();

@@ -17,6 +17,7 @@
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "data/frame_store.h"
 #include "net/model_impl.h"
 #include "train/training_session.h"
 
@@ -43,8 +44,8 @@ struct Batch {
 // centre (the targets are relative to it); `pinned`: host tensors in pinned memory (training on cuda).
 class BatchLoader {
  public:
-  BatchLoader(const std::vector<Frame>& frames, const TrainOptions& o, int64_t first_step,
-              const Eigen::Vector3d& centre, bool pinned)
+  BatchLoader(const FrameStore& frames, const TrainOptions& o, int64_t first_step, const Eigen::Vector3d& centre,
+              bool pinned)
       : frames_(frames), o_(o), centre_(centre), pinned_(pinned), next_(first_step), consume_(first_step) {
     for (int i = 0; i < o.workers; ++i) threads_.emplace_back([this] { work(); });
   }
@@ -96,7 +97,7 @@ class BatchLoader {
         std::vector<cv::Mat> colors, coords;
         std::vector<float> centres, focals;
         for (int j = 0; j < o_.batch_size; ++j) {
-          const Frame& f = frames_[frame_at(step * o_.batch_size + j)];
+          const Frame f = frames_.frame(frame_at(step * o_.batch_size + j));  // from memory or read again
           AugmentResult a;  // without augmentation: the frame itself (params: kOriginal)
           if (o_.augment)
             a = augment_with_params(f, o_.augmentation,
@@ -130,7 +131,7 @@ class BatchLoader {
       cv_.notify_all();
     }
   }
-  const std::vector<Frame>& frames_;
+  const FrameStore& frames_;
   const TrainOptions o_;
   const int stride_ = output_stride_of(o_.architecture);
   const Eigen::Vector3d centre_;
@@ -146,12 +147,12 @@ class BatchLoader {
   std::vector<std::thread> threads_;
 };
 
-// The training frames at the input size, in memory (coordinates come from the cache after the first run);
-// frames the scene skips are left out. Empty when `should_stop` says so; throws when no frame is usable.
-std::vector<Frame> load_training_frames(const Scene& scene, const std::function<bool()>& should_stop,
-                                        const MessageFn& message);
-// The mean valid training coordinate (a fresh model's scene centre), metres.
-Eigen::Vector3d mean_coordinate(const std::vector<Frame>& frames);
+// The training frames at the input size within the options' memory budget (TrainOptions::frame_memory_mb,
+// data/frame_store.h: the rest are read from the scene and the coordinate cache at each use); frames the
+// scene skips are left out. Says what stays in memory. stopped() when `should_stop` said so; throws when no
+// frame is usable.
+std::unique_ptr<FrameStore> load_training_frames(const Scene& scene, const TrainOptions& o,
+                                                 const std::function<bool()>& should_stop, const MessageFn& message);
 
 // --- The model and optimiser a run starts from -------------------------------------------------------------
 
@@ -178,7 +179,8 @@ void prepare_model_folder(const TrainRequest& request, const MessageFn& message)
 // steps (check_optimizer_state); metrics.jsonl loses the rows after the checkpoint's step. A new run removes
 // the folder's model and checkpoint (the caller decides whether it may: TrainRequest::force) and truncates
 // metrics.jsonl. Errors name the file.
-RunStart start_run(const TrainRequest& request, const std::vector<Frame>& frames, const MessageFn& message);
+// `frames`: the training frames (a fresh model is centred on their mean coordinate).
+RunStart start_run(const TrainRequest& request, const FrameStore& frames, const MessageFn& message);
 
 // Adam's state (loaded from `file`) against the network: each parameter's moments have its shape and have
 // taken `step` steps (a run takes one Adam step per training step; none at step 0). Throws naming `file` and

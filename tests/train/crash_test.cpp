@@ -93,7 +93,7 @@ std::vector<std::pair<int64_t, double>> step_rows(const fs::path& out) {
   std::istringstream in(read_file_text(out / "metrics.jsonl"));
   for (std::string line; std::getline(in, line);) {
     const Json j = Json::parse(line);
-    if (!j.contains("val")) rows.emplace_back(j.at("step").get<int64_t>(), j.at("loss").get<double>());
+    if (j.contains("loss")) rows.emplace_back(j.at("step").get<int64_t>(), j.at("loss").get<double>());
   }
   return rows;
 }

@@ -24,16 +24,18 @@ TrainOptions small_options() {
   return o;
 }
 
-std::vector<Frame> frames_of(const fs::path& scene_dir, const TrainOptions& o) {
+std::unique_ptr<FrameStore> frames_of(const fs::path& scene_dir, const TrainOptions& o) {
   SceneOptions so;
   so.width = o.input_width;
   so.height = o.input_height;
   Scene scene = Scene::open(scene_dir, so);
   std::vector<std::string> said;
   auto frames = training::load_training_frames(
-      scene, [] { return false; }, [&](const std::string& m) { said.push_back(m); });
-  EXPECT_EQ(said.size(), 1u);
+      scene, o, [] { return false; }, [&](const std::string& m) { said.push_back(m); });
+  EXPECT_EQ(said.size(), 2u);
   EXPECT_NE(said.at(0).find("64x48"), std::string::npos) << said.at(0);
+  const std::string all = std::to_string(frames->size());
+  EXPECT_NE(said.at(1).find(all + " of " + all + " training frames in memory"), std::string::npos) << said.at(1);
   return frames;
 }
 
@@ -42,9 +44,10 @@ std::vector<Frame> frames_of(const fs::path& scene_dir, const TrainOptions& o) {
 TEST(train_parts, batches_are_the_same_whatever_the_loader_threads) {
   const fs::path dir = test::small_synthetic_scene("room", 64, 48, 6, 2, 31);
   TrainOptions o = small_options();
-  const std::vector<Frame> frames = frames_of(dir, o);
+  const std::unique_ptr<FrameStore> store = frames_of(dir, o);
+  const FrameStore& frames = *store;
   ASSERT_EQ(frames.size(), 6u);
-  const Eigen::Vector3d centre = training::mean_coordinate(frames);
+  const Eigen::Vector3d centre = frames.mean_coordinate();
   std::vector<training::Batch> one, three;
   {
     o.workers = 1;
@@ -67,6 +70,41 @@ TEST(train_parts, batches_are_the_same_whatever_the_loader_threads) {
   EXPECT_FALSE(torch::equal(one[0].colors, one[1].colors));  // augmented samples of other frames
 }
 
+// The memory budget changes where a frame comes from (memory, or the scene and the cache again), never the
+// batch: two of six frames resident give the batches all six resident give.
+TEST(train_parts, batches_are_the_same_whatever_the_frames_memory_budget) {
+  const fs::path dir = test::small_synthetic_scene("room", 64, 48, 6, 2, 31);
+  test::TempDir tmp;
+  TrainOptions o = small_options();
+  SceneOptions so;
+  so.width = o.input_width;
+  so.height = o.input_height;
+  so.cache_dir = tmp.path() / "cache";
+  const Scene scene = Scene::open(dir, so);
+  const FrameStore all(scene, scene.frames(Split::kTrain), int64_t{1} << 30);
+  ASSERT_EQ(all.resident_frames(), 6u);
+  const FrameStore two(scene, scene.frames(Split::kTrain), 2 * all.bytes_per_frame() + 100);
+  ASSERT_EQ(two.resident_frames(), 2u);
+  EXPECT_LE(two.resident_bytes(), 2 * all.bytes_per_frame() + 100);
+  EXPECT_EQ(two.mean_coordinate(), all.mean_coordinate());
+  std::vector<training::Batch> a, b;
+  {
+    training::BatchLoader loader(all, o, 0, all.mean_coordinate(), false);
+    for (int s = 0; s < 4; ++s) a.push_back(loader.take());
+  }
+  {
+    training::BatchLoader loader(two, o, 0, all.mean_coordinate(), false);
+    for (int s = 0; s < 4; ++s) b.push_back(loader.take());
+  }
+  EXPECT_EQ(all.reads(), 0);
+  EXPECT_GT(two.reads(), 0);  // the four frames not in memory were read again
+  for (int s = 0; s < 4; ++s) {
+    EXPECT_TRUE(torch::equal(a[s].colors, b[s].colors)) << s;
+    EXPECT_TRUE(torch::equal(a[s].target, b[s].target)) << s;
+    EXPECT_TRUE(torch::equal(a[s].mask, b[s].mask)) << s;
+  }
+}
+
 TEST(train_parts, a_checkpoint_is_what_start_run_resumes) {
   test::TempDir tmp;
   const fs::path dir = test::small_synthetic_scene("room", 64, 48, 6, 2, 31);
@@ -75,7 +113,8 @@ TEST(train_parts, a_checkpoint_is_what_start_run_resumes) {
   req.out_dir = tmp.path() / "model";
   req.options = small_options();
   fs::create_directories(req.out_dir);
-  const std::vector<Frame> frames = frames_of(dir, req.options);
+  const std::unique_ptr<FrameStore> store = frames_of(dir, req.options);
+  const FrameStore& frames = *store;
   const training::MessageFn quiet = [](const std::string&) {};
   training::RunStart fresh = training::start_run(req, frames, quiet);
   EXPECT_FALSE(fresh.resumed);

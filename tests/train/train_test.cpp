@@ -254,7 +254,7 @@ TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
   int split_lines = 0;
   for (const std::string& l : metric_lines(req.out_dir)) {
     const Json j = Json::parse(l);
-    if (j.contains("val")) continue;
+    if (!j.contains("loss")) continue;  // validation, budget and memory rows
     ASSERT_TRUE(j.contains("step_time_s")) << l;
     for (const char* k : {"wait", "prepare", "forward_backward", "optimiser", "sync"})
       EXPECT_GE(j["step_time_s"].at(k).get<double>(), 0.0) << k;
@@ -788,8 +788,8 @@ TEST(train, metrics_after_a_resume_do_not_repeat_steps) {
   EXPECT_TRUE(said);
   std::vector<int> steps;
   for (const std::string& l : metric_lines(req.out_dir)) {
-    const Json j = Json::parse(l);  // every line parses
-    if (!j.contains("val")) steps.push_back(j["step"].get<int>());
+    const Json j = Json::parse(l);                                  // every line parses
+    if (j.contains("loss")) steps.push_back(j["step"].get<int>());  // the step rows
   }
   std::vector<int> expected(15);
   for (int i = 0; i < 15; ++i) expected[i] = i + 1;

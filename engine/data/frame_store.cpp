@@ -1,0 +1,71 @@
+#include "data/frame_store.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "core/memory.h"
+
+namespace scr {
+
+int64_t default_frame_memory_bytes() {
+  constexpr int64_t kCap = int64_t{2} << 30;
+  const int64_t physical = physical_memory_bytes();
+  return physical > 0 ? std::min(kCap, physical / 8) : kCap;
+}
+
+FrameStore::FrameStore(const Scene& scene, const std::vector<FrameId>& ids, int64_t budget_bytes,
+                       const std::function<bool()>& should_stop, const std::function<void(size_t, size_t)>& progress)
+    : scene_(scene), budget_bytes_(budget_bytes) {
+  for (size_t k = 0; k < ids.size(); ++k) {
+    if (should_stop && should_stop()) {
+      stopped_ = true;
+      break;
+    }
+    if (progress && (k % 50 == 0)) progress(k, ids.size());
+    std::optional<CompactFrame> f;
+    try {
+      f = scene_.load_compact(ids[k]);
+    } catch (const Error& e) {
+      if (!scene_.options().skip_bad_frames) throw;
+      log_warn(e.what(), " (frame ", ids[k].name(), " skipped)");  // as Scene::load_or_skip
+      continue;
+    }
+    // The mean over the frame as training sees it (expanded), as it was over the frames held in full.
+    const Frame full = expand(*f);
+    for (int v = 0; v < full.coords.rows; v += 2)
+      for (int u = 0; u < full.coords.cols; u += 2) {
+        const cv::Vec3f& c = full.coords.at<cv::Vec3f>(v, u);
+        if (std::isnan(c[0])) continue;
+        coord_sum_ += Eigen::Vector3d(c[0], c[1], c[2]);
+        coord_count_ += 1;
+      }
+    const int64_t bytes = static_cast<int64_t>(f->bytes());
+    bytes_per_frame_ = std::max(bytes_per_frame_, bytes);
+    ids_.push_back(ids[k]);
+    if (resident_bytes_ + bytes <= budget_bytes_) {
+      resident_bytes_ += bytes;
+      ++resident_count_;
+      resident_.push_back(std::move(f));
+    } else {
+      resident_.emplace_back();
+    }
+  }
+  if (progress) progress(ids_.size(), ids.size());
+}
+
+Frame FrameStore::frame(size_t i) const {
+  if (i >= ids_.size())
+    throw Error("FrameStore::frame: index " + std::to_string(i) + " of " + std::to_string(ids_.size()) + " frames");
+  if (resident_[i]) return expand(*resident_[i]);
+  ++reads_;
+  return scene_.load(ids_[i]);
+}
+
+Eigen::Vector3d FrameStore::mean_coordinate() const {
+  if (coord_count_ == 0) throw Error("training frames have no valid scene coordinates");
+  return coord_sum_ / coord_count_;
+}
+
+}  // namespace scr
