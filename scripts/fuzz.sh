@@ -5,7 +5,8 @@
 # the crash inputs in tests/fuzz/crashes/<reader>, and with $SCR_TEST_DATA set the shared frames' pose and split
 # files; dictionaries tests/fuzz/dict/), and prints a table: executions, coverage, corpus, findings.
 #   scripts/fuzz.sh [SECONDS] [--only READER[,READER...]] [--keep]
-#     --only   run these readers only (pose split scene_config model_json train_state image)
+#     --only   run these readers only (pose split scene_config model_json train_state image intrinsics
+#              coord_cache metrics)
 #     --keep   merge the new corpus entries that add coverage into tests/fuzz/corpus/ (otherwise they stay in
 #              the scratch folder $SCR_FUZZ_DIR/work/<reader>/corpus, reused by the next run)
 # A finding (crash, sanitizer report, uncaught exception other than scr::Error, input slower than
@@ -23,13 +24,13 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --only) only="${2:?--only needs a list of readers}"; shift ;;
     --keep) keep=1 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *[!0-9]*|"") echo "fuzz.sh: unknown argument '$1' (SECONDS, --only LIST, --keep)" >&2; exit 2 ;;
     *) seconds="$1" ;;
   esac
   shift
 done
-readers=(pose split scene_config model_json train_state image)
+readers=(pose split scene_config model_json train_state image intrinsics coord_cache metrics)
 if [ -n "$only" ]; then
   IFS=, read -r -a readers <<< "$only"
 fi
@@ -70,7 +71,7 @@ for r in "${readers[@]}"; do
     seeds+=("$shared")
   fi
   dict=()
-  case "$r" in scene_config|model_json|train_state) d=json ;; *) d="$r" ;; esac
+  case "$r" in scene_config|model_json|train_state|metrics) d=json ;; *) d="$r" ;; esac
   [ -f "$root/tests/fuzz/dict/$d.dict" ] && dict=("-dict=$root/tests/fuzz/dict/$d.dict")
   before=$(find "$work/findings" -type f | wc -l)
   log="$work/fuzz.log"

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/option_fields.h"  // format_number
 #include "data/text_lines.h"
 
 namespace scr {
@@ -152,6 +153,24 @@ std::vector<std::string> parse_split_text(const std::string& text, const std::st
 std::vector<std::string> read_split_file(const fs::path& path) {
   if (!fs::exists(path)) fail(path.string(), "split file not found");
   return parse_split_text(read_file_text(path), path.string());
+}
+
+PinholeCamera parse_intrinsics_text(const std::string& text, const std::string& name, PinholeCamera base) {
+  std::istringstream in(text);
+  double fx, fy, cx, cy;
+  if (!(in >> fx >> fy >> cx >> cy)) fail(name, "expected four numbers: fx fy cx cy (pixels)");
+  // The bounds of a scene config's camera (scene_config.cpp): focal lengths in [1, 1e6] px, principal point in
+  // [-1e5, 1e5] px. 1e300 or inf would give no valid pixel and "nan cm" further on.
+  if (!(fx >= 1 && fx <= 1e6 && fy >= 1 && fy <= 1e6))
+    fail(name, "focal lengths must be in [1, 1000000] px, found fx " + format_number(fx) + ", fy " + format_number(fy));
+  if (!(cx >= -1e5 && cx <= 1e5 && cy >= -1e5 && cy <= 1e5))
+    fail(name, "principal point must be in [-100000, 100000] px, found cx " + format_number(cx) + ", cy " +
+                   format_number(cy));
+  base.fx = fx;
+  base.fy = fy;
+  base.cx = cx;
+  base.cy = cy;
+  return base;
 }
 
 }  // namespace scr

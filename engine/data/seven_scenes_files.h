@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/fs.h"
+#include "geometry/camera.h"
 #include "geometry/rigid.h"
 
 namespace scr {
@@ -38,5 +39,11 @@ void write_pose_file(const fs::path& path, const Rigid3& world_from_cam);
 std::vector<std::string> parse_split_text(const std::string& text, const std::string& name);
 std::vector<std::string> read_split_file(const fs::path& path);
 std::string sequence_folder_name(int sequence_number);  // 1 -> "seq-01"
+
+// A frame's intrinsics file (frame-NNNNNN.intrinsics.txt, scene_config.h): "fx fy cx cy", pixels at the colour
+// image's size; text after the four numbers is ignored. Returns `base` with the four replaced. Focal lengths
+// must lie in [1, 1e6] px and the principal point in [-1e5, 1e5] px (a scene config camera's bounds). Errors
+// begin with `name`.
+PinholeCamera parse_intrinsics_text(const std::string& text, const std::string& name, PinholeCamera base);
 
 }  // namespace scr

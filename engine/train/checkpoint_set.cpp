@@ -278,35 +278,41 @@ void remove_model_files(const fs::path& model_dir) {
   for (const char* name : {"weights.pt", "model.json", "checkpoint.pt"}) remove_or_fail(model_dir / name);
 }
 
-int drop_metrics_after(const fs::path& metrics_file, int64_t step) {
-  std::error_code ec;
-  if (!fs::exists(metrics_file, ec)) return 0;
-  const std::string text = read_file_text(metrics_file);
+MetricsKept keep_metrics_through(const std::string& text, int64_t step) {
+  MetricsKept k;
+  k.rewrite = !text.empty() && text.back() != '\n';
   std::istringstream in(text);
-  std::string kept;
-  int dropped = 0;
-  bool rewrite = !text.empty() && text.back() != '\n';
   for (std::string line; std::getline(in, line);) {
     if (line.empty()) {
-      rewrite = true;
+      k.rewrite = true;
       continue;
     }
     Json row;
     try {
       row = Json::parse(line);
-    } catch (const Json::parse_error&) {
-      ++dropped;  // a row cut short by a kill
+    } catch (const Json::exception&) {
+      // A row cut short by a kill, or a number beyond double's range (out_of_range, not parse_error: found by
+      // fuzz_metrics).
+      ++k.dropped;
       continue;
     }
     const auto s = row.is_object() ? row.find("step") : row.end();
     if (!row.is_object() || s == row.end() || !s->is_number_integer() || s->get<int64_t>() > step) {
-      ++dropped;
+      ++k.dropped;
       continue;
     }
-    kept += line + '\n';
+    k.text += line + '\n';
   }
-  if (dropped > 0 || rewrite) write_file_atomic(metrics_file, kept);
-  return dropped;
+  if (k.dropped > 0) k.rewrite = true;
+  return k;
+}
+
+int drop_metrics_after(const fs::path& metrics_file, int64_t step) {
+  std::error_code ec;
+  if (!fs::exists(metrics_file, ec)) return 0;
+  const MetricsKept k = keep_metrics_through(read_file_text(metrics_file), step);
+  if (k.rewrite) write_file_atomic(metrics_file, k.text);
+  return k.dropped;
 }
 
 }  // namespace scr::training

@@ -107,5 +107,14 @@ void remove_model_files(const fs::path& model_dir);
 // that the checkpoint does not hold) and unparsable lines (a row cut by a kill) are dropped; the file is
 // rewritten atomically when any is. Returns the number of lines dropped; 0 when the file does not exist.
 int drop_metrics_after(const fs::path& metrics_file, int64_t step);
+// The same on the file's text: the lines kept (each a JSON object with an integer "step" <= `step`, each ending
+// in a newline), how many were dropped, and whether the text must be written again (a line dropped, a blank
+// line, or no newline at the end).
+struct MetricsKept {
+  std::string text;
+  int dropped = 0;
+  bool rewrite = false;
+};
+MetricsKept keep_metrics_through(const std::string& text, int64_t step);
 
 }  // namespace scr::training

@@ -7,7 +7,7 @@ target_link_libraries(scr_fuzz_readers PUBLIC scr::data scr::net_config scr::tra
 
 if(SCR_BUILD_FUZZ)
   set(SCR_FUZZ_TARGETS "")
-  foreach(reader pose split scene_config model_json train_state image)
+  foreach(reader pose split scene_config model_json train_state image intrinsics coord_cache metrics)
     add_executable(fuzz_${reader} fuzz_target.cpp)
     target_compile_definitions(fuzz_${reader} PRIVATE SCR_FUZZ_READER=read_${reader})
     target_link_libraries(fuzz_${reader} PRIVATE scr_fuzz_readers scr_warnings)

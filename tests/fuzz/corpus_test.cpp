@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 #include "common/test_support.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "core/json_io.h"
+#include "data/coordinate_cache.h"
 #include "data/image_io.h"
 #include "fuzz/fuzz_readers.h"
 #include "net/model_config.h"
@@ -118,6 +120,26 @@ TEST(fuzz, found_checkpoint_manifest_format_of_another_type_is_a_named_error) {
   const fs::path f = found("train_state", "checkpoint-format-object.json");
   const std::string e = test::error_of([&] { training::CheckpointManifest::from_json(load_json_file(f), f.string()); });
   EXPECT_TRUE(has(e, f.string() + ": format '{}' is not scr-checkpoint-1")) << e;
+}
+
+TEST(fuzz, found_metrics_row_with_a_number_beyond_double_is_dropped_on_resume) {
+  // 4411e20561088 in a row: nlohmann threw out_of_range (not parse_error), which the resume did not catch.
+  test::TempDir tmp;
+  const fs::path log = tmp.path() / "metrics.jsonl";
+  fs::copy_file(found("metrics", "number-overflow-4411e20561088.jsonl"), log);
+  int dropped = -1;
+  EXPECT_EQ(test::error_of([&] { dropped = training::drop_metrics_after(log, 100); }), "");
+  EXPECT_EQ(dropped, 2);  // that row and the one cut short before it
+  EXPECT_EQ(read_file_text(log), "");
+}
+
+TEST(fuzz, found_coordinate_cache_entry_of_no_pixels_is_a_miss) {
+  // A 0 x 0 entry under its own key: memcpy from the empty vector's null pointer (UBSan).
+  const std::vector<uint8_t> bytes = read_file_bytes(found("coord_cache", "entry-of-no-pixels.bin"));
+  uint32_t key_len = 0;
+  std::memcpy(&key_len, bytes.data() + 8, 4);
+  const std::string key(bytes.begin() + 12, bytes.begin() + 12 + key_len);
+  EXPECT_FALSE(CoordinateCache::parse(bytes, key));
 }
 
 }  // namespace

@@ -1,13 +1,17 @@
 #include "fuzz/fuzz_readers.h"
 
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <initializer_list>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/error.h"
 #include "core/json_io.h"
+#include "data/compact_coords.h"
+#include "data/coordinate_cache.h"
 #include "data/image_io.h"
 #include "data/scene_config.h"
 #include "data/seven_scenes_files.h"
@@ -125,6 +129,53 @@ void read_image(const uint8_t* data, size_t size) {
         }});
 }
 
+void read_intrinsics(const uint8_t* data, size_t size) {
+  const PinholeCamera base = PinholeCamera::seven_scenes_color();
+  const PinholeCamera c = parse_intrinsics_text(text_of(data, size), "fuzz.intrinsics.txt", base);
+  expect(c.fx >= 1 && c.fx <= 1e6 && c.fy >= 1 && c.fy <= 1e6 && std::abs(c.cx) <= 1e5 && std::abs(c.cy) <= 1e5,
+         "accepted intrinsics outside their bounds");
+  expect(c.width == base.width && c.height == base.height, "intrinsics changed the image size");
+}
+
+void read_coord_cache(const uint8_t* data, size_t size) {
+  const std::vector<uint8_t> bytes(data, data + size);
+  // The key the entry names (magic, version, key length, key), so that parse gets past the key check.
+  std::string key;
+  uint32_t key_len = 0;
+  if (size >= 12) {
+    std::memcpy(&key_len, data + 8, 4);
+    if (key_len <= size - 12) key.assign(reinterpret_cast<const char*>(data) + 12, key_len);
+  }
+  const std::optional<CompactCoords> c = CoordinateCache::parse(bytes, key);
+  if (!c) throw Error("fuzz.bin: not a coordinate cache entry (a miss)");
+  const size_t pixels = static_cast<size_t>(c->width) * c->height;
+  expect(c->depth.size() == pixels && c->offset.size() == pixels && c->bytes() == 3 * pixels,
+         "a cache entry's arrays do not match its size");
+  const PinholeCamera cam{c->width, c->height, 500.0, 500.0, c->width / 2.0, c->height / 2.0};
+  cv::Mat coords, mask;
+  expand_coords(*c, Rigid3(), cam, coords, mask);
+  for (int v = 0; v < c->height; ++v)
+    for (int u = 0; u < c->width; ++u) {
+      if (!mask.at<uint8_t>(v, u)) continue;
+      const cv::Vec3f& p = coords.at<cv::Vec3f>(v, u);
+      expect(std::isfinite(p[0]) && std::isfinite(p[1]) && p[2] > 0 && p[2] <= 16.39f,
+             "an expanded cache entry has a point that is not finite and in front of the camera");
+    }
+}
+
+void read_metrics(const uint8_t* data, size_t size) {
+  const training::MetricsKept k = training::keep_metrics_through(text_of(data, size), 100);
+  expect(k.text.empty() || k.text.back() == '\n', "kept metrics do not end in a newline");
+  const training::MetricsKept again = training::keep_metrics_through(k.text, 100);
+  expect(again.dropped == 0 && !again.rewrite && again.text == k.text, "trimming kept metrics again changed them");
+  std::istringstream in(k.text);
+  for (std::string line; std::getline(in, line);) {
+    const Json row = Json::parse(line);
+    expect(row.is_object() && row.at("step").is_number_integer() && row.at("step").get<int64_t>() <= 100,
+           "a kept metrics row is not a row of a step up to 100");
+  }
+}
+
 const std::vector<Reader>& readers() {
   static const std::vector<Reader> list = {
       {"pose", read_pose},
@@ -133,6 +184,9 @@ const std::vector<Reader>& readers() {
       {"model_json", read_model_json},
       {"train_state", read_train_state},
       {"image", read_image},
+      {"intrinsics", read_intrinsics},
+      {"coord_cache", read_coord_cache},
+      {"metrics", read_metrics},
   };
   return list;
 }

@@ -28,6 +28,15 @@ void read_train_state(const uint8_t* data, size_t size);
 // (decode_depth_image: 16-bit grey PNG).
 void read_image(const uint8_t* data, size_t size);
 
+// A frame's intrinsics file (parse_intrinsics_text); an accepted camera keeps its bounds.
+void read_intrinsics(const uint8_t* data, size_t size);
+// A coordinate cache entry (CoordinateCache::parse, under the key the entry itself names, so that the fuzzer
+// gets past the key); an accepted entry must expand to finite points in front of the camera.
+void read_coord_cache(const uint8_t* data, size_t size);
+// metrics.jsonl as a resume trims it (keep_metrics_through, at step 100): what is kept must be rows of steps
+// up to 100, and trimming it again must keep it all.
+void read_metrics(const uint8_t* data, size_t size);
+
 struct Reader {
   const char* name;  // the target is fuzz_<name>; its seeds are tests/fuzz/corpus/<name>/
   void (*read)(const uint8_t* data, size_t size);

@@ -9,7 +9,8 @@ as extra seeds at run time when $SCR_TEST_DATA is set).
 `scr` must have LibTorch's commands (`scr train` writes model.json, train_state.json and checkpoint.json).
 From `scr synth` (16x16 and 64x48 scenes): pose files, split files, scr_scene.json, colour and 16-bit depth
 PNGs (the project's PNG writer); from `scr scene info --json`: the 7-Scenes default scene config; from a
-3-step `scr train`: the model folder's JSON files. Made here: the pose and split files in 7-Scenes' own layout
+3-step `scr train`: the model folder's JSON files and metrics.jsonl; from `scr scene info --cache`: coordinate
+cache entries at 16x16. Made here: intrinsics files, the pose and split files in 7-Scenes' own layout
 (tabs, CRLF, a byte order mark), bad inputs of tests/data/bad_input_test.cpp, PNGs in the layouts the project
 does not write (palette, grey + alpha, 1-16 bit, Adam7 interlace, each row filter) and a baseline JPEG (libstb's
 stbi_write_jpg, through ctypes)."""
@@ -103,6 +104,7 @@ def main():
         run("synth", "--preset", "room", "--seed", "3", "--resolution", "64x48", "--train-sequences", "1",
             "--train-frames", "4", "--test-sequences", "1", "--test-frames", "2", "--threads", "1", "--out", s64)
         run("scene", "info", s16, "--no-cache", "--sample", "1", "--json", f"{tmp}/info.json")
+        run("scene", "info", s16, "--cache", f"{tmp}/cache", "--sample", "2")  # coordinate cache entries at 16x16
         run("train", "--scene", s64, "--out", model, "--preset", "cpu", "--steps", "3", "--checkpoint-every", "2",
             "--validation-frames", "1", "--device", "cpu", "--threads", "1", "--replicas", "1", "--workers", "1")
         read = lambda p: open(p, "rb").read()
@@ -159,6 +161,25 @@ def main():
         write(f"{out}/train_state/scr-train.checkpoint.json", read(f"{model}/checkpoint.json"))
         write(f"{out}/train_state/minimal.json", json.dumps({"step": 7, "total_steps": 9}))
         write(f"{out}/train_state/bad-step.json", json.dumps({"step": -1}))
+
+        # Intrinsics files (the project reads them, writes none): 7-Scenes' colour camera, one with text after
+        # the numbers, bad ones.
+        write(f"{out}/intrinsics/scr-7scenes.intrinsics.txt", "525 525 320 240\n")
+        write(f"{out}/intrinsics/scr-12scenes-like.intrinsics.txt", "572.0\t572.0\t320.0\t240.0\r\nlens: kinect\n")
+        write(f"{out}/intrinsics/bad-three-numbers.txt", "525 525 320\n")
+        write(f"{out}/intrinsics/bad-inf-focal.txt", "inf 525 320 240\n")
+
+        # Coordinate cache entries (compact, 16x16): the project's, one cut short, one of another magic.
+        entries = sorted(os.path.join(d, f) for d, _, fs in os.walk(f"{tmp}/cache") for f in fs if f.endswith(".bin"))
+        for i, e in enumerate(entries[:2]):
+            write(f"{out}/coord_cache/scr-16x16-{i}.bin", read(e))
+        write(f"{out}/coord_cache/bad-cut.bin", read(entries[0])[:-1])
+        write(f"{out}/coord_cache/bad-magic.bin", b"SCRX" + read(entries[0])[4:])
+
+        # metrics.jsonl: the training's, and one a kill left (a row cut short, rows after the checkpoint).
+        metrics = read(f"{model}/metrics.jsonl")
+        write(f"{out}/metrics/scr-train.metrics.jsonl", metrics)
+        write(f"{out}/metrics/killed.metrics.jsonl", metrics + b'{"step":150,"loss":0.5}\n\n{"step":99,"lo')
 
         # Images: the project's PNG writer (colour, 16-bit depth), other PNG layouts, one JPEG.
         for scene, tag in ((s16, "16x16"), (s64, "64x48")):
