@@ -43,7 +43,9 @@ TEST(augment, strided_labels_leave_blocks_at_holes_and_depth_edges_out) {
     for (int u = 0; u < labels.cols; ++u) {
       const bool ok = !std::isnan(labels.at<cv::Vec3f>(v, u)[0]);
       valid += ok;
-      if (u == 4 || (u == 1 && v == 2)) EXPECT_FALSE(ok) << u << "," << v;
+      if (u == 4 || (u == 1 && v == 2)) {
+        EXPECT_FALSE(ok) << u << "," << v;
+      }
     }
   EXPECT_EQ(valid, 8 * 6 - 6 - 1);  // the edge's column of blocks and the hole's block
 }
