@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <thread>
 
 #include "common/test_support.h"
 #include "data/compact_coords.h"
@@ -192,6 +193,31 @@ TEST(data, frame_store_keeps_what_the_budget_holds_and_reads_the_rest) {
   const FrameStore stopped(scene, scene.frames(Split::kTrain), budget, [&] { return ++asked > 5; });
   EXPECT_TRUE(stopped.stopped());
   EXPECT_EQ(stopped.size(), 5u);
+}
+
+// The training loader's threads share one store (ThreadSanitizer runs this in scripts/tsan.sh): frames read
+// from four threads at once, kept or read again, are the frames read one at a time.
+TEST(data, frame_store_serves_threads_the_frames_it_serves_one) {
+  test::TempDir tmp;
+  SceneOptions o;
+  o.cache_dir = tmp.path() / "cache";
+  const Scene scene = Scene::open(test::small_synthetic_scene("room", 64, 48, 8, 1, 4), o);
+  const FrameStore one(scene, scene.frames(Split::kTrain), 0);
+  const FrameStore store(scene, scene.frames(Split::kTrain), 3 * one.bytes_per_frame());
+  ASSERT_EQ(store.resident_frames(), 3u);
+  std::vector<Frame> expected;
+  for (size_t i = 0; i < one.size(); ++i) expected.push_back(one.frame(i));
+  std::vector<int> same(4, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int round = 0; round < 3; ++round)
+        for (size_t i = 0; i < store.size(); ++i)
+          same[t] += same_frame(store.frame((i + t) % store.size()), expected[(i + t) % store.size()]);
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) EXPECT_EQ(same[t], 3 * static_cast<int>(store.size())) << t;
+  EXPECT_EQ(store.reads(), 4 * 3 * 5);  // the five frames not kept, read again each time
 }
 
 }  // namespace scr
