@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -13,6 +14,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "data/synth.h"
+#include "geometry/rigid.h"
 
 namespace scr::test {
 
@@ -74,6 +76,16 @@ fs::path copy_small_scene(const TempDir& dir) {
   const fs::path dst = dir.path() / "scene";
   fs::copy(src, dst, fs::copy_options::recursive);
   return dst;
+}
+
+SceneConfig made_up_calibrated_config() {
+  SceneConfig config;
+  config.registration = Registration::kCalibrated;
+  config.color = {320, 240, 262.5, 262.5, 160, 120};
+  config.depth = {320, 240, 292.5, 292.5, 160, 120};
+  config.color_from_depth =
+      Rigid3(rotation_from_axis_angle(Eigen::Vector3d(0, 2.0 * M_PI / 180, 0)), Eigen::Vector3d(-0.05, 0.0, 0.0));
+  return config;
 }
 
 SceneOptions no_cache() {

@@ -43,6 +43,10 @@ fs::path copy_small_scene(const TempDir& dir);
 // Scene options that neither read nor write the scene-coordinate cache.
 SceneOptions no_cache();
 
+// A made-up calibrated (Kinect-like) camera pair at 320x240: colour focal 262.5 px, depth focal 292.5 px, the
+// depth camera 5 cm and 2 degrees off the colour camera.
+SceneConfig made_up_calibrated_config();
+
 // Runs `f`; returns the message of the scr::Error it throws, or "" when it throws none.
 std::string error_of(const std::function<void()>& f);
 

@@ -38,12 +38,7 @@ bool same_frame(const Frame& a, const Frame& b) {
 // The compact form keeps every valid coordinate to well under a millimetre (1/4 mm of depth, 1/16 px of
 // where it projects), the mask exactly, and needs no orthonormal rotation.
 TEST(data, compact_coordinates_round_trip_within_a_fraction_of_a_millimetre) {
-  SceneConfig config;
-  config.registration = Registration::kCalibrated;
-  config.color = {320, 240, 262.5, 262.5, 160, 120};
-  config.depth = {320, 240, 292.5, 292.5, 160, 120};
-  config.color_from_depth =
-      Rigid3(rotation_from_axis_angle(Eigen::Vector3d(0, 2.0 * M_PI / 180, 0)), Eigen::Vector3d(-0.05, 0.0, 0.0));
+  const SceneConfig config = test::made_up_calibrated_config();
   cv::Mat depth(240, 320, CV_16UC1, cv::Scalar(2000));
   depth(cv::Rect(140, 100, 40, 40)).setTo(1000);
   depth(cv::Rect(0, 0, 320, 20)).setTo(4500);

@@ -55,12 +55,7 @@ TEST(data, synthetic_scene_lists_frames_and_loads) {
 TEST(data, calibrated_registration_reprojects_into_colour_pixels_and_keeps_nearest) {
   // Depth camera sees a plane at 2 m with a square box at 1 m in front; a made-up extrinsic of 5 cm and 2
   // degrees; colour focal differs from depth focal like the Kinect's.
-  SceneConfig config;
-  config.registration = Registration::kCalibrated;
-  config.color = {320, 240, 262.5, 262.5, 160, 120};
-  config.depth = {320, 240, 292.5, 292.5, 160, 120};
-  config.color_from_depth =
-      Rigid3(rotation_from_axis_angle(Eigen::Vector3d(0, 2.0 * M_PI / 180, 0)), Eigen::Vector3d(-0.05, 0.0, 0.0));
+  const SceneConfig config = test::made_up_calibrated_config();
   cv::Mat depth(240, 320, CV_16UC1, cv::Scalar(2000));
   depth(cv::Rect(140, 100, 40, 40)).setTo(1000);
   depth.at<uint16_t>(5, 5) = 0;      // invalid
