@@ -42,7 +42,7 @@ CpuFeatures parse_cpu_flags(const std::string& cpuinfo) {
 CpuFeatures limit_to_isa(CpuFeatures cpu, const std::string& max_isa, const std::string& variable) {
   std::string isa = max_isa;
   std::transform(isa.begin(), isa.end(), isa.begin(), [](unsigned char c) { return std::toupper(c); });
-  // oneDNN 2.x's names, lowest first; the rank says which of the two features the cap leaves.
+  // oneDNN's names (2.x, then 3.x's AVX10), lowest first; the rank says which of the two features the cap leaves.
   enum Keeps { kNeither, kBf16Only, kBoth };
   static const std::pair<const char*, Keeps> names[] = {{"SSE41", kNeither},
                                                         {"AVX", kNeither},
@@ -57,6 +57,11 @@ CpuFeatures limit_to_isa(CpuFeatures cpu, const std::string& max_isa, const std:
                                                         {"AVX512_CORE_FP16", kBf16Only},
                                                         {"AVX512_CORE_AMX", kBoth},
                                                         {"AVX512_CORE_AMX_FP16", kBoth},
+                                                        {"AVX10_1_512", kBf16Only},  // oneDNN 3.x's from here
+                                                        {"AVX10_1_512_AMX", kBoth},
+                                                        {"AVX10_1_512_AMX_FP16", kBoth},
+                                                        {"AVX10_2_512", kBf16Only},
+                                                        {"AVX10_2_512_AMX_2", kBoth},
                                                         {"ALL", kBoth}};
   const auto* it = std::find_if(std::begin(names), std::end(names), [&](const auto& n) { return isa == n.first; });
   if (it == std::end(names)) return cpu;

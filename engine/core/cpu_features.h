@@ -23,7 +23,8 @@ struct CpuFeatures {
 // The features named on the first "flags" line of a /proc/cpuinfo text.
 CpuFeatures parse_cpu_flags(const std::string& cpuinfo);
 // `cpu` with what oneDNN's ISA cap `max_isa` (a value of ONEDNN_MAX_CPU_ISA: SSE41, AVX, AVX2, AVX2_VNNI,
-// AVX512_CORE, AVX512_CORE_VNNI, AVX512_CORE_BF16, AVX512_CORE_FP16, AVX512_CORE_AMX, ALL; any case) keeps
+// AVX512_CORE, AVX512_CORE_VNNI, AVX512_CORE_BF16, AVX512_CORE_FP16, AVX512_CORE_AMX, ALL; oneDNN 3.x's
+// AVX10_1_512, AVX10_1_512_AMX, AVX10_2_512, AVX10_2_512_AMX_2 too; any case) keeps
 // oneDNN from using: below AVX512_CORE_BF16 both bf16 features, below AVX512_CORE_AMX the AMX one. `variable`
 // names the cap in hidden_by. An empty or unknown value (oneDNN ignores those too) changes nothing.
 CpuFeatures limit_to_isa(CpuFeatures cpu, const std::string& max_isa, const std::string& variable);

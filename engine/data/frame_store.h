@@ -34,7 +34,9 @@ class FrameStore {
 
   size_t size() const { return ids_.size(); }
   const FrameId& id(size_t i) const { return ids_[i]; }
-  // Frame i at the scene's output size: from memory if it is resident, else read again.
+  // Frame i at the scene's output size: from memory if it is resident, else read again (a frame whose files
+  // went away since the store was made is then an scr::Error naming the file, skip_bad_frames or not: the
+  // training loader reports it and the run ends with that error, its last checkpoint resumable).
   Frame frame(size_t i) const;
   bool stopped() const { return stopped_; }
   // The mean of the frames' valid coordinates (every second pixel of every second row), read while loading.

@@ -89,7 +89,7 @@ class Scene {
   std::string image_name(const FrameId& id) const;
 
   // The whole frame at the output resolution. Throws scr::Error naming the file and the problem. Its coordinates
-  // are those of load_compact (compact_coords.h: 1/4 mm, 1/16 px), cached or not.
+  // are those of load_compact (compact_coords.h: 1/4 mm of depth, 1/14 px), cached or not.
   Frame load(const FrameId& id) const;
   // The same in the compact form training holds in memory (expand() gives load()'s frame).
   CompactFrame load_compact(const FrameId& id) const;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -297,7 +298,10 @@ MetricsKept keep_metrics_through(const std::string& text, int64_t step) {
       continue;
     }
     const auto s = row.is_object() ? row.find("step") : row.end();
-    if (!row.is_object() || s == row.end() || !s->is_number_integer() || s->get<int64_t>() > step) {
+    // A step beyond int64 (nlohmann's unsigned) would wrap to a negative one: dropped as after any step.
+    if (!row.is_object() || s == row.end() || !s->is_number_integer() ||
+        (s->is_number_unsigned() && s->get<uint64_t>() > static_cast<uint64_t>(INT64_MAX)) ||
+        s->get<int64_t>() > step) {
       ++k.dropped;
       continue;
     }

@@ -290,7 +290,9 @@ TEST(core, an_isa_cap_hides_the_bf16_features_it_keeps_onednn_from) {
   EXPECT_TRUE(bf16.avx512_bf16);
   EXPECT_FALSE(bf16.amx_bf16);
   EXPECT_EQ(bf16.describe(), "avx512_bf16 (amx_bf16 hidden by ONEDNN_MAX_CPU_ISA=AVX512_CORE_BF16)");
-  for (const char* keeps : {"ALL", "AVX512_CORE_AMX", "", "NOT_AN_ISA"}) {
+  const CpuFeatures avx10 = limit_to_isa(spr, "AVX10_1_512", "ONEDNN_MAX_CPU_ISA");  // oneDNN 3.x's name
+  EXPECT_TRUE(avx10.avx512_bf16 && !avx10.amx_bf16);
+  for (const char* keeps : {"ALL", "AVX512_CORE_AMX", "AVX10_2_512_AMX_2", "", "NOT_AN_ISA"}) {
     const CpuFeatures all = limit_to_isa(spr, keeps, "ONEDNN_MAX_CPU_ISA");
     EXPECT_TRUE(all.avx512_bf16 && all.amx_bf16) << keeps;
     EXPECT_EQ(all.hidden_by, "") << keeps;

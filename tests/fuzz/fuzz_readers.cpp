@@ -171,7 +171,9 @@ void read_metrics(const uint8_t* data, size_t size) {
   std::istringstream in(k.text);
   for (std::string line; std::getline(in, line);) {
     const Json row = Json::parse(line);
-    expect(row.is_object() && row.at("step").is_number_integer() && row.at("step").get<int64_t>() <= 100,
+    const Json& st = row.at("step");
+    expect(row.is_object() && st.is_number_integer() && !(st.is_number_unsigned() && st.get<uint64_t>() > 100) &&
+               st.get<int64_t>() <= 100,
            "a kept metrics row is not a row of a step up to 100");
   }
 }

@@ -118,4 +118,20 @@ TEST(train, a_manifest_whose_format_is_not_text_is_a_named_error) {
 }
 
 }  // namespace
+// What a resume keeps of metrics.jsonl: rows of steps up to its step; rows after it, rows cut short, rows of no
+// integer step and a step beyond int64 (which would wrap to a negative one) go.
+TEST(train, a_resume_keeps_the_metrics_rows_up_to_its_step) {
+  const std::string text =
+      "{\"step\":3,\"loss\":1}\n\n{\"step\":18446744073709551615}\n{\"step\":11}\n{\"step\":\"4\"}\n"
+      "{\"step\":1e400}\n{\"step\":10,\"val\":{}}\n{\"step\":12,\"lo";
+  const training::MetricsKept k = training::keep_metrics_through(text, 10);
+  EXPECT_EQ(k.text, "{\"step\":3,\"loss\":1}\n{\"step\":10,\"val\":{}}\n");
+  EXPECT_EQ(k.dropped, 5);
+  EXPECT_TRUE(k.rewrite);
+  const training::MetricsKept again = training::keep_metrics_through(k.text, 10);
+  EXPECT_EQ(again.text, k.text);
+  EXPECT_EQ(again.dropped, 0);
+  EXPECT_FALSE(again.rewrite);
+}
+
 }  // namespace scr
