@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "core/log.h"
 #include "core/memory.h"
 
 namespace scr {
@@ -24,19 +23,14 @@ FrameStore::FrameStore(const Scene& scene, const std::vector<FrameId>& ids, int6
       break;
     }
     if (progress && (k % 50 == 0)) progress(k, ids.size());
-    std::optional<CompactFrame> f;
-    try {
-      f = scene_.load_compact(ids[k]);
-    } catch (const Error& e) {
-      if (!scene_.options().skip_bad_frames) throw;
-      log_warn(e.what(), " (frame ", ids[k].name(), " skipped)");  // as Scene::load_or_skip
-      continue;
-    }
-    // The mean over the frame as training sees it (expanded), as it was over the frames held in full.
-    const Frame full = expand(*f);
-    for (int v = 0; v < full.coords.rows; v += 2)
-      for (int u = 0; u < full.coords.cols; u += 2) {
-        const cv::Vec3f& c = full.coords.at<cv::Vec3f>(v, u);
+    std::optional<CompactFrame> f = scene_.load_compact_or_skip(ids[k]);
+    if (!f) continue;
+    // The mean over the coordinates as training sees them (expanded; the colour is not needed for it).
+    cv::Mat coords, mask;
+    expand_coords(f->coords, f->world_from_cam, f->camera, coords, mask);
+    for (int v = 0; v < coords.rows; v += 2)
+      for (int u = 0; u < coords.cols; u += 2) {
+        const cv::Vec3f& c = coords.at<cv::Vec3f>(v, u);
         if (std::isnan(c[0])) continue;
         coord_sum_ += Eigen::Vector3d(c[0], c[1], c[2]);
         coord_count_ += 1;

@@ -295,8 +295,14 @@ CompactFrame Scene::load_compact(const FrameId& id) const {
 }
 
 std::optional<Frame> Scene::load_or_skip(const FrameId& id) const {
+  std::optional<CompactFrame> f = load_compact_or_skip(id);
+  if (!f) return std::nullopt;
+  return expand(*f);
+}
+
+std::optional<CompactFrame> Scene::load_compact_or_skip(const FrameId& id) const {
   try {
-    return load(id);
+    return load_compact(id);
   } catch (const Error& e) {
     if (!options_.skip_bad_frames) throw;
     log_warn(e.what(), " (frame ", id.name(), " skipped)");

@@ -93,8 +93,10 @@ class Scene {
   Frame load(const FrameId& id) const;
   // The same in the compact form training holds in memory (expand() gives load()'s frame).
   CompactFrame load_compact(const FrameId& id) const;
-  // As load(), but with skip_bad_frames a failure is logged as a warning and nothing is returned.
+  // As load() and load_compact(), but with skip_bad_frames a failure is logged as a warning and nothing is
+  // returned.
   std::optional<Frame> load_or_skip(const FrameId& id) const;
+  std::optional<CompactFrame> load_compact_or_skip(const FrameId& id) const;
   // Only the colour camera's pose (cheap), and only the raw depth image (CV_16UC1, depth camera).
   Rigid3 load_world_from_cam(const FrameId& id) const;
   cv::Mat load_depth(const FrameId& id) const;
