@@ -8,8 +8,9 @@ add_subdirectory(export)
 add_subdirectory(eval)
 # net and train build their torch-free parts (model.json, train options, checkpoint sets) without LibTorch too.
 add_subdirectory(net)
-add_subdirectory(batch)
 if(SCR_WITH_TORCH)
   add_subdirectory(reloc)
 endif()
 add_subdirectory(train)
+# batch: the scenes bench's plan, status, table and Slurm (torch-free), and one scene's task (train + evaluate).
+add_subdirectory(batch)

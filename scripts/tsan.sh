@@ -2,7 +2,7 @@
 # The ThreadSanitizer run (issue 18): everything that builds without LibTorch and the GUI, built with GCC's
 # -fsanitize=thread into $SCR_TSAN_DIR (default build-tsan/), then the ctest of the tests whose code runs
 # threads: core's job and queue, the solver's RANSAC pool, the synthetic renderer, augmentation, and the
-# Studio's worker classes (ui/latest_worker.h, tested without the GUI in tests/ui). Any report fails the test
+# Studio's worker classes (ui/work/latest_worker.h, tested without the GUI in tests/ui). Any report fails the test
 # that raised it (halt_on_error). The training threads and the Studio's tool workers need LibTorch, which is
 # not built with TSan here: docs/reliability.md says what that leaves out. Extra arguments go to CMake.
 # scripts/test.sh (so CI) runs it after the ASan + UBSan run; SCR_SKIP_TSAN=1 leaves it out there.

@@ -7,12 +7,18 @@ add_library(scr_imgui_backends STATIC
 target_include_directories(scr_imgui_backends SYSTEM PUBLIC ${IMGUI_INCLUDE_DIR} ${IMGUI_INCLUDE_DIR}/backends)
 target_link_libraries(scr_imgui_backends PUBLIC ${IMGUI_LIBRARY} ${STB_LIBRARY} glfw OpenGL::GL ${CMAKE_DL_LIBS})
 
-# The Studio's pictures and plain data without OpenGL (coordinate / depth / error images, the scene's point
-# cloud, the orbit camera, line sets, recent scenes and models; the augmentation lab's preview, the RANSAC
-# player's trace, the failure inspector's table; the folder picker's listing and state, the plots' zoom and
-# CSV): the tests link this to compute what the window must show.
-add_library(scr_ui_vis STATIC image_vis.cpp scene_geometry.cpp orbit_camera.cpp line_set.cpp recent_scenes.cpp
-  augment_lab.cpp ransac_trace.cpp inspector_table.cpp folder_listing.cpp plot_view.cpp tile_grid.cpp)
+# One folder per target, included as "vis/...", "work/...", "panels/..." (the include root is ui/):
+#   ui/vis     scr_ui_vis  pictures and plain data, no OpenGL, no ImGui, no LibTorch
+#   ui/work    scr_ui_work the tools' background work (engine/reloc, so LibTorch underneath), no OpenGL
+#   ui/panels  scr_ui      Dear ImGui panels and OpenGL views
+
+# ui/vis: the Studio's pictures and plain data without OpenGL (coordinate / depth / error images, the scene's
+# point cloud, the orbit camera, line sets, recent scenes and models; the augmentation lab's preview, the
+# RANSAC player's trace, the failure inspector's table; the folder picker's listing and state, the plots' zoom
+# and CSV, the image tiles' grid): the tests link this to compute what the window must show.
+add_library(scr_ui_vis STATIC vis/image_vis.cpp vis/scene_geometry.cpp vis/orbit_camera.cpp vis/line_set.cpp
+  vis/recent_scenes.cpp vis/augment_lab.cpp vis/ransac_trace.cpp vis/inspector_table.cpp vis/folder_listing.cpp
+  vis/plot_view.cpp vis/tile_grid.cpp)
 add_library(scr::ui_vis ALIAS scr_ui_vis)
 target_include_directories(scr_ui_vis PUBLIC ${PROJECT_SOURCE_DIR}/ui ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(scr_ui_vis PUBLIC scr::data scr::export scr::augment scr::solver scr::eval PRIVATE scr_warnings)
@@ -22,18 +28,20 @@ if(NOT SCR_WITH_TORCH)
   message(WARNING "SCR_WITH_TORCH=OFF: ui/ and scr-studio are not built (they need engine/train)")
   return()
 endif()
-# The tools' background work without OpenGL (the RANSAC player's runs, the inspector's evaluation, the live
-# localisation worker): engine/reloc, so LibTorch underneath; the tests link it to drive the workers directly.
-add_library(scr_ui_work STATIC tool_jobs.cpp live_session.cpp)
+# ui/work: the tools' background work without OpenGL (the browse view's prediction and thumbnails, the RANSAC
+# player's runs, the inspector's evaluation, the live localisation worker, the latest-request worker they run
+# on): engine/reloc, so LibTorch underneath; the tests link it to drive the workers directly.
+add_library(scr_ui_work STATIC work/tool_jobs.cpp work/live_session.cpp work/browse_jobs.cpp)
 add_library(scr::ui_work ALIAS scr_ui_work)
 target_include_directories(scr_ui_work PUBLIC ${PROJECT_SOURCE_DIR}/ui ${PROJECT_SOURCE_DIR}/engine)
 target_link_libraries(scr_ui_work PUBLIC scr::ui_vis scr::reloc scr::data PRIVATE scr_warnings)
 
+# ui/panels: the window, its menus and status bar, the tools' panels, the plots, the 3D view and its renderer.
 add_library(scr_ui STATIC
-  app_shell.cpp browse_jobs.cpp folder_picker.cpp gl_texture.cpp images_panel.cpp layout.cpp menu_bar.cpp plot.cpp
-  scene_browser.cpp screenshot.cpp
-  status_bar.cpp training_panel.cpp view3d_panel.cpp view3d_renderer.cpp
-  augment_panel.cpp ransac_panel.cpp inspector_panel.cpp live_panel.cpp)
+  panels/app_shell.cpp panels/folder_picker.cpp panels/gl_texture.cpp panels/images_panel.cpp panels/layout.cpp
+  panels/menu_bar.cpp panels/plot.cpp panels/scene_browser.cpp panels/screenshot.cpp panels/status_bar.cpp
+  panels/training_panel.cpp panels/view3d_panel.cpp panels/view3d_renderer.cpp panels/augment_panel.cpp
+  panels/ransac_panel.cpp panels/inspector_panel.cpp panels/live_panel.cpp)
 add_library(scr::ui ALIAS scr_ui)
 target_include_directories(scr_ui PUBLIC ${PROJECT_SOURCE_DIR}/ui ${PROJECT_SOURCE_DIR}/engine)
 target_compile_definitions(scr_ui PUBLIC GL_GLEXT_PROTOTYPES)

@@ -83,11 +83,12 @@ template <class S>
 std::string field_value_name(const OptionField<S>& f) {
   if (f.type == FieldType::kBool) return "0|1";
   if (f.type == FieldType::kText) return *f.choices ? f.choices : "TEXT";
-  if (*f.unit) {
+  if (*f.unit) {  // a value with a unit is named by it: --tau PX
     std::string u = f.unit;
     for (char& c : u) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
     return u;
   }
+  if (*f.symbol) return f.symbol;  // --hypotheses K
   return f.type == FieldType::kDouble ? "X" : "N";
 }
 
@@ -96,7 +97,8 @@ template <class S>
 void add_field_flags(Args& args, const std::vector<OptionField<S>>& fields, const S* defaults = nullptr) {
   for (const OptionField<S>& f : fields) {
     if (!*f.flag) continue;
-    std::string help = std::string(f.help) + " [" + f.key;
+    std::string help =
+        std::string(f.help) + (*f.symbol ? std::string(" (the paper's ") + f.symbol + ")" : "") + " [" + f.key;
     if (f.is_number() || (f.type == FieldType::kText && !*f.choices)) help += "; " + f.allowed();
     help += "]";
     args.option(f.flag, field_value_name(f), help, defaults ? f.text(*defaults) : "");

@@ -53,19 +53,11 @@ PoseFormats pose_formats_from(const Args& args) {
 }
 
 // The solver's options shared by `eval` and `localize`: the fields of solver_fields() (the paper's K, tau, R,
-// P, Q and the threads) with the struct's defaults, and the base seed.
+// P, Q, the draw cap, the threads and the refinement's Levenberg-Marquardt) with the structs' defaults, and
+// the base seed.
 void add_solver_options(Args& args) {
   const SolverOptions d;
-  for (const SolverField& f : solver_fields()) {
-    std::string help = f.help;
-    if (f.symbol[0]) help += std::string(" (the paper's ") + f.symbol + ")";
-    std::string value_name = f.symbol[0] ? f.symbol : "N";
-    if (f.unit[0]) {  // a value with a unit is named by it: --tau PX
-      value_name = f.unit;
-      for (char& c : value_name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    }
-    args.option(f.flag, value_name, help, f.format(f.get(d)));
-  }
+  add_field_flags(args, solver_fields(), &d);
   args.option("seed", "N",
               "base seed of the solver (and of the oracle's noise and outliers); a frame's seeds follow from it and "
               "the frame's name",
@@ -74,14 +66,7 @@ void add_solver_options(Args& args) {
 
 SolverOptions solver_options_from(const Args& args) {
   SolverOptions o;
-  for (const SolverField& f : solver_fields()) {
-    const double v = f.integer ? args.get_int(f.flag) : args.get_double(f.flag);
-    try {
-      f.set(o, v, std::string("--") + f.flag);
-    } catch (const Error& e) {
-      throw UsageError(e.what());  // names the flag
-    }
-  }
+  apply_field_flags(args, solver_fields(), o);  // a bad value is a usage error naming the flag
   o.check();
   return o;
 }

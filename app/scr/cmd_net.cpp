@@ -74,9 +74,10 @@ int cmd_train(int argc, char** argv) {
       "decay, %.3g minutes (--minutes: the steps fitted to the measured step rate), precision %s (this CPU: %s), "
       "2D augmentation with colour jitter; --buffer-views N adds ACE's head phase in the last --head-minutes "
       "(%.3g) of the budget (docs/training.md).",
-      cpu.architecture.c_str(), cpu.batch_norm ? " with BatchNorm" : "", cpu.input_width, cpu.input_height,
-      output_stride_of(cpu.architecture), cpu.batch_size, cpu.torch_threads, cpu.learning_rate, cpu.minutes,
-      cpu.precision.c_str(), resolve_precision(cpu.precision, "cpu").c_str(), cpu.head_minutes);
+      cpu.model.architecture.c_str(), cpu.model.batch_norm ? " with BatchNorm" : "", cpu.model.input_width,
+      cpu.model.input_height, output_stride_of(cpu.model.architecture), cpu.batch_size, cpu.torch_threads,
+      cpu.learning_rate, cpu.minutes, cpu.precision.c_str(), resolve_precision(cpu.precision, "cpu").c_str(),
+      cpu.head_minutes);
   args.note(note);
   if (!args.parse(argc, argv)) return 0;
   // A resumed run continues the options its checkpoint recorded (its steps or budget, its schedule), not the
@@ -325,27 +326,28 @@ int cmd_bench_net(int argc, char** argv) {
   // first and last variant on a CPU: 50 s a step on two cores), and every row's label, so that the label
   // column fits the longest of them.
   auto step_variants_of = [&](const TrainOptions& o, bool paper) {
-    if (o.architecture == kLocal) {
+    if (o.model.architecture == kLocal) {
       std::vector<NetVariant> local;
       for (const NetVariant& v : variants) local.push_back(NetVariant{v.precision, v.channels_last, 7, kLocal});
       return local;
     }
     std::vector<NetVariant> out = variants;
-    if (o.levels != 7)
-      for (const NetVariant& v : variants) out.push_back(NetVariant{v.precision, v.channels_last, o.levels});
+    if (o.model.levels != 7)
+      for (const NetVariant& v : variants) out.push_back(NetVariant{v.precision, v.channels_last, o.model.levels});
     if (paper && device != "cuda") out = {variants.front(), variants.back()};
     return out;
   };
   auto step_label = [](const char* name, const TrainOptions& o, const NetVariant& v) {
     char label[200];
-    std::snprintf(label, sizeof label, "%s: width %.2g%s, %dx%d, batch %d, %s", name, o.width,
-                  o.batch_norm ? " BN" : "", o.input_width, o.input_height, o.batch_size, v.label().c_str());
+    std::snprintf(label, sizeof label, "%s: width %.2g%s, %dx%d, batch %d, %s", name, o.model.width,
+                  o.model.batch_norm ? " BN" : "", o.model.input_width, o.model.input_height, o.batch_size,
+                  v.label().c_str());
     return std::string(label);
   };
   const std::string forward_prefix = "full-frame CoordNet, 640x480, width 1, ";
   const TrainOptions cpu = TrainOptions::preset_options("cpu");
-  const std::string local_prefix =
-      "local network, " + std::to_string(cpu.input_width) + "x" + std::to_string(cpu.input_height) + ", width 1, ";
+  const std::string local_prefix = "local network, " + std::to_string(cpu.model.input_width) + "x" +
+                                   std::to_string(cpu.model.input_height) + ", width 1, ";
   size_t label_width = 52;  // the fixed labels (headers, patch, speed-up, matrix product) fit in 52
   for (const NetVariant& v : variants)
     label_width =
@@ -390,23 +392,24 @@ int cmd_bench_net(int argc, char** argv) {
   }
   // The cpu preset's local network at its own input: what one of its predictions costs.
   const double local_gflop =
-      2.0 * static_cast<double>(coord_net_forward_macs(1.0, cpu.input_width, cpu.input_height, 7, kLocal)) / 1e9;
+      2.0 * static_cast<double>(coord_net_forward_macs(1.0, cpu.model.input_width, cpu.model.input_height, 7, kLocal)) /
+      1e9;
   for (const NetVariant& v : variants) {
     const NetVariant lv{v.precision, v.channels_last, 7, kLocal};
-    TimingStats t = time_full_frame_forward(1.0, cpu.input_width, cpu.input_height, device, runs, lv);
+    TimingStats t = time_full_frame_forward(1.0, cpu.model.input_width, cpu.model.input_height, device, runs, lv);
     const double rate = local_gflop / (t.median_ms / 1000.0);
     std::printf("%-*s %10.1f %10.1f %10.1f\n", lw, (local_prefix + v.label()).c_str(), t.median_ms, t.p90_ms, rate);
-    rows.push_back(
-        {{"figure", "forward_local_" + std::to_string(cpu.input_width) + "x" + std::to_string(cpu.input_height)},
-         {"variant", lv.label()},
-         {"precision", v.precision},
-         {"channels_last", v.channels_last},
-         {"device", device},
-         {"threads", threads},
-         {"median_ms", t.median_ms},
-         {"p90_ms", t.p90_ms},
-         {"gflop", local_gflop},
-         {"gflop_per_s", rate}});
+    rows.push_back({{"figure", "forward_local_" + std::to_string(cpu.model.input_width) + "x" +
+                                   std::to_string(cpu.model.input_height)},
+                    {"variant", lv.label()},
+                    {"precision", v.precision},
+                    {"channels_last", v.channels_last},
+                    {"device", device},
+                    {"threads", threads},
+                    {"median_ms", t.median_ms},
+                    {"p90_ms", t.p90_ms},
+                    {"gflop", local_gflop},
+                    {"gflop_per_s", rate}});
   }
   std::printf("%-*s %10.1f %10.1f\n", lw, "patch network, 1600 patches of 42x42, fp32", patch.median_ms, patch.p90_ms);
   std::printf("%-*s %10.1fx\n", lw, "full-frame speed-up (fp32)", patch.median_ms / full_fp32_ms);
@@ -446,8 +449,8 @@ int cmd_bench_net(int argc, char** argv) {
     for (const NetVariant& v : step_variants_of(o, std::string(name) == "paper")) {
       // One network on this command's threads: the preset's replicas are not modelled here (the trainer's
       // log gives the steps/s of a real run).
-      TimingStats t = time_train_step(o.width, o.batch_norm, o.input_width, o.input_height, o.batch_size, device,
-                                      std::max(1, runs / (paper_on_cpu ? 5 : 1)), v);
+      TimingStats t = time_train_step(o.model.width, o.model.batch_norm, o.model.input_width, o.model.input_height,
+                                      o.batch_size, device, std::max(1, runs / (paper_on_cpu ? 5 : 1)), v);
       std::printf("%-*s %10.1f %10.1f\n", lw, step_label(name, o, v).c_str(), t.median_ms,
                   o.batch_size * 1000.0 / t.median_ms);
       rows.push_back({{"figure", std::string("train_step_") + name},

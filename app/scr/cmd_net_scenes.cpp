@@ -1,6 +1,6 @@
 // scr bench scenes: train and evaluate every scene of a root (or a list), then the paper's Table 1 over them;
 // locally one scene after another, or as a Slurm job array (--slurm). Built only with LibTorch. The work is the
-// engine's: the plan and folder (batch/scenes_plan.h), one scene's task (train/scene_task.h), the table
+// engine's: the plan and folder (batch/scenes_plan.h), one scene's task (batch/scene_task.h), the table
 // (batch/collect.h, eval/scenes_table.h), the Slurm script and squeue (batch/slurm.h); this file parses the
 // flags and prints progress.
 #include <atomic>
@@ -16,13 +16,13 @@
 #include "batch/collect.h"
 #include "batch/process.h"
 #include "batch/scene_status.h"
+#include "batch/scene_task.h"
 #include "batch/scenes_plan.h"
 #include "batch/slurm.h"
 #include "cli.h"
 #include "core/error.h"
 #include "core/progress.h"
 #include "train/run_training.h"
-#include "train/scene_task.h"
 #include "train_args.h"
 
 namespace scr::cli {

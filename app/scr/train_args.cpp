@@ -26,7 +26,7 @@ TrainOptions train_options_from(const Args& args, const std::optional<TrainOptio
   // A run length in steps or epochs turns the preset's (or the config's) time budget off, unless --minutes
   // is given too (it then only sets the first steps' provisional length).
   if ((args.has("steps") || args.has("epochs")) && !args.has("minutes")) o.minutes = 0;
-  if (args.has("input")) std::tie(o.input_width, o.input_height) = args.get_size("input");
+  if (args.has("input")) std::tie(o.model.input_width, o.model.input_height) = args.get_size("input");
   o.check();
   return o;
 }

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "app_shell.h"
+#include "panels/app_shell.h"
 #include "studio_app.h"
 
 namespace scr::studio {

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "app_shell.h"
 #include "core/error.h"
-#include "plot.h"
+#include "panels/app_shell.h"
+#include "panels/plot.h"
 #include "studio_app.h"
 
 namespace scr::studio {

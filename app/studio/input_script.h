@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "folder_listing.h"
-#include "menu_bar.h"
+#include "panels/menu_bar.h"
+#include "vis/folder_listing.h"
 
 namespace scr::ui {
 class AppShell;

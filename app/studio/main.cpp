@@ -6,13 +6,13 @@
 #include <cstdlib>
 #include <string>
 
-#include "app_shell.h"
 #include "bench.h"
 #include "core/json_io.h"
 #include "input_script.h"
-#include "recent_scenes.h"
+#include "panels/app_shell.h"
 #include "studio_app.h"
 #include "studio_flags.h"
+#include "vis/recent_scenes.h"
 
 int main(int argc, char** argv) {
   const auto process_start = std::chrono::steady_clock::now();

@@ -11,9 +11,9 @@
 #include "eval/pose_metrics.h"
 #include "export/ply.h"
 #include "export/point_cloud.h"
-#include "recent_scenes.h"
+#include "panels/status_bar.h"
 #include "reloc/relocalizer.h"
-#include "status_bar.h"
+#include "vis/recent_scenes.h"
 
 namespace scr::studio {
 namespace {

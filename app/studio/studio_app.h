@@ -12,18 +12,18 @@
 #include <string>
 #include <vector>
 
-#include "app_shell.h"
-#include "browse_jobs.h"
-#include "folder_listing.h"
-#include "images_panel.h"
-#include "latest_worker.h"
-#include "plot.h"
-#include "recent_scenes.h"
-#include "scene_geometry.h"
+#include "panels/app_shell.h"
+#include "panels/images_panel.h"
+#include "panels/plot.h"
+#include "panels/view3d_panel.h"
 #include "studio_context.h"
 #include "tools/studio_tool.h"
 #include "tools/training_tool.h"
-#include "view3d_panel.h"
+#include "vis/folder_listing.h"
+#include "vis/recent_scenes.h"
+#include "vis/scene_geometry.h"
+#include "work/browse_jobs.h"
+#include "work/latest_worker.h"
 
 namespace scr::studio {
 

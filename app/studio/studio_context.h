@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "browse_jobs.h"
-#include "image_vis.h"
-#include "layout.h"
-#include "ransac_trace.h"
-#include "scene_browser.h"
+#include "panels/layout.h"
+#include "panels/scene_browser.h"
 #include "train/train_options.h"
+#include "vis/image_vis.h"
+#include "vis/ransac_trace.h"
+#include "work/browse_jobs.h"
 
 namespace scr::studio {
 

@@ -8,8 +8,8 @@
 
 #include "core/error.h"
 #include "core/fs.h"
-#include "folder_picker.h"
-#include "menu_bar.h"
+#include "panels/folder_picker.h"
+#include "panels/menu_bar.h"
 #include "studio_app.h"
 
 namespace scr::studio {

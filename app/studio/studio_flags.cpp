@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "augment_lab.h"
 #include "core/error.h"
 #include "input_script.h"
+#include "vis/augment_lab.h"
 
 namespace scr::studio {
 namespace {
@@ -123,9 +123,8 @@ StudioFlag choice_flag(const char* name, const char* section, const std::string&
   return f;
 }
 
-std::vector<StudioFlag> make_flags() {
-  std::vector<StudioFlag> v;
-  // What the Studio opens.
+// What the Studio opens: the scene, its frames and resolution, the model, the device, the cloud.
+void add_open_flags(std::vector<StudioFlag>& v) {
   v.push_back(text_flag(
       "scene", "DIR", kGeneral,
       "open a scene (7-Scenes, 12-Scenes, TUM RGB-D or DSAC* layout, or one made by `scr synth`)",
@@ -186,6 +185,10 @@ std::vector<StudioFlag> make_flags() {
       "\"export PLY\" with DIR: DIR/<scene>-cloud.ply, <scene>-<seq>-<frame>-gt.ply, ...-predicted.ply (as `scr "
       "export cloud` writes them)",
       +[](S& s) -> fs::path& { return s.app.export_ply; }));
+}
+
+// The training tab: start a run at once, its options and folder.
+void add_training_flags(std::vector<StudioFlag>& v) {
   v.push_back(bool_flag(
       "train", kGeneral, "start training at once (options: the cpu preset, --train-config, --train-set, --train-steps)",
       +[](S& s) -> bool& { return s.app.train; }));
@@ -216,6 +219,10 @@ std::vector<StudioFlag> make_flags() {
       "a new run may replace the model its folder holds (as `scr train --force`; the training tab's "
       "\"replace\")",
       +[](S& s) -> bool& { return s.app.train_force; }));
+}
+
+// The layout: the panel or tool shown first, the frame, where files go, the scale.
+void add_layout_flags(std::vector<StudioFlag>& v) {
   {
     StudioFlag f{"panel", "NAME", kGeneral,
                  "what the window shows: all | scene | images | 3d | " + ui::tool_names(" | ") +
@@ -257,8 +264,10 @@ std::vector<StudioFlag> make_flags() {
     f.get = [](const S& s) -> Json { return s.shell.ui_scale > 0 ? Json(s.shell.ui_scale) : Json("auto"); };
     v.push_back(f);
   }
+}
 
-  // Augmentation lab.
+// The augmentation lab.
+void add_augment_flags(std::vector<StudioFlag>& v) {
   {
     StudioFlag f{"aug", "KEY=VALUE", kAugment,
                  "set a range / probability (keys of the \"augmentation\" object of a training config, e.g. "
@@ -294,13 +303,15 @@ std::vector<StudioFlag> make_flags() {
   v.push_back(path_flag(
       "aug-save", "F", kAugment, "write the lab's ranges as a `scr train --config` file at start (\"Save\")",
       +[](S& s) -> fs::path& { return s.app.aug_save; }));
+}
 
-  // The solver's tools.
+// The solver's tools: the RANSAC player, the inspector, live localisation.
+void add_tool_flags(std::vector<StudioFlag>& v) {
   {
     std::string keys;
-    for (const SolverField& sf : solver_fields())
+    for (const OptionField<SolverOptions>& sf : solver_fields())
       keys +=
-          (keys.empty() ? "" : ", ") + std::string(sf.key) + (sf.symbol[0] ? std::string(" (") + sf.symbol + ")" : "");
+          (keys.empty() ? "" : ", ") + std::string(sf.key) + (*sf.symbol ? std::string(" (") + sf.symbol + ")" : "");
     StudioFlag f{"solver", "KEY=VALUE", kTools, keys + ", seed (solver_fields(), engine/solver)", true};
     f.set = [](S& s, const std::string& x) {
       try {
@@ -310,9 +321,7 @@ std::vector<StudioFlag> make_flags() {
       }
     };
     f.get = [](const S& s) -> Json {
-      Json j = Json::object();
-      for (const SolverField& sf : solver_fields())
-        j[sf.key] = sf.integer ? Json(static_cast<int>(sf.get(s.app.solver))) : Json(sf.get(s.app.solver));
+      Json j = fields_to_json(solver_fields(), s.app.solver);
       j["seed"] = s.app.solver_seed;
       return j;
     };
@@ -365,8 +374,10 @@ std::vector<StudioFlag> make_flags() {
   v.push_back(text_flag(
       "live-sequence", "NAME", kTools, "the test sequence to play (default the first)",
       +[](S& s) -> std::string& { return s.app.live_sequence; }));
+}
 
-  // Runs without a user.
+// Runs without a user: screenshots, the benchmark, the window.
+void add_run_flags(std::vector<StudioFlag>& v) {
   v.push_back(size_flag(
       "size", kRun,
       "window size, at least 320x240; default the primary monitor's work area (the whole screen "
@@ -437,6 +448,17 @@ std::vector<StudioFlag> make_flags() {
   v.push_back(bool_flag(
       "print-options", kRun, "print what the flags resolve to ({flag: value}, JSON) and exit without opening a window",
       +[](S& s) -> bool& { return s.print_options; }));
+}
+
+// The flags, section by section (the order of --help).
+std::vector<StudioFlag> make_flags() {
+  std::vector<StudioFlag> v;
+  add_open_flags(v);
+  add_training_flags(v);
+  add_layout_flags(v);
+  add_augment_flags(v);
+  add_tool_flags(v);
+  add_run_flags(v);
   return v;
 }
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "app_shell.h"
 #include "args.h"
+#include "panels/app_shell.h"
 #include "studio_context.h"
 
 namespace scr::studio {

@@ -2,8 +2,8 @@
 // handed from the context and the app's shown state, and what its actions do. The panels themselves are in ui/.
 #include <imgui.h>
 
-#include "folder_picker.h"
-#include "status_bar.h"
+#include "panels/folder_picker.h"
+#include "panels/status_bar.h"
 #include "studio_app.h"
 
 namespace scr::studio {

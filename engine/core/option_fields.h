@@ -1,7 +1,9 @@
-// An options struct's fields, each named once: its config key, its command-line flag, unit, help and allowed
-// range (numbers) or choices (text), and the member it is. The JSON configs, `scr`'s and `scr-studio`'s
-// flags and the Studio's editors are all made from one such list per struct (train_option_fields(),
-// augment_option_fields(); the solver's is solver_fields()), so a name, a default or a range is written once.
+// An options struct's fields, each named once: its config key, its command-line flag, the paper's symbol, unit,
+// help and allowed range (numbers) or choices (text), and the member it is (directly, or inside a member
+// struct: SolverOptions::ransac.hypotheses). The JSON configs, `scr`'s and `scr-studio`'s flags, the Studio's
+// editors and each struct's check() are all made from one such list per struct (train_option_fields(),
+// augment_option_fields(), solver_fields(), ...), so a name, a default or a range is written once. A struct
+// that holds another lists the other's fields through lift_fields().
 //
 // Reading is strict: an integer field takes only an integral number inside its range (not 640.9, not true,
 // not 1e20), a number field only a finite number, a flag only true / false, a text field only one of its
@@ -13,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -44,29 +47,44 @@ struct OptionField {
   FieldType type;
   double lo = 0, hi = 0;     // numbers: the allowed range, inclusive
   const char* choices = "";  // text: "step|cosine" ("" = any text)
-  int S::*int_field = nullptr;
-  uint64_t S::*u64_field = nullptr;
-  double S::*double_field = nullptr;
-  bool S::*bool_field = nullptr;
-  std::string S::*text_field = nullptr;
+  const char* symbol = "";   // the paper's symbol ("K", "tau"), also accepted as a key; "" when none
+  // The member, of the C++ type `type` names (int, uint64_t, double, bool, std::string): set by the helpers
+  // below, which take a member pointer or a member(outer, inner) path, so the type always matches.
+  std::function<void*(S&)> ref = nullptr;
 
   bool is_number() const { return type == FieldType::kInt || type == FieldType::kU64 || type == FieldType::kDouble; }
+
+  // The member itself (T as `type` says).
+  template <class T>
+  T& get(S& s) const {
+    return *static_cast<T*>(ref(s));
+  }
+  template <class T>
+  const T& get(const S& s) const {
+    return *static_cast<const T*>(ref(const_cast<S&>(s)));  // read only
+  }
+  // A number field's value as a double (integers exactly up to 2^53).
+  double number(const S& s) const {
+    return type == FieldType::kInt   ? get<int>(s)
+           : type == FieldType::kU64 ? static_cast<double>(get<uint64_t>(s))
+                                     : get<double>(s);
+  }
 
   // The value as text ("256", "0.0001", "true", "cosine"): what --help prints as the default.
   std::string text(const S& s) const {
     std::ostringstream os;
     switch (type) {
       case FieldType::kInt:
-        return std::to_string(s.*int_field);
+        return std::to_string(get<int>(s));
       case FieldType::kU64:
-        return std::to_string(s.*u64_field);
+        return std::to_string(get<uint64_t>(s));
       case FieldType::kDouble:
-        os << s.*double_field;
+        os << get<double>(s);
         return os.str();
       case FieldType::kBool:
-        return s.*bool_field ? "true" : "false";
+        return get<bool>(s) ? "true" : "false";
       case FieldType::kText:
-        return s.*text_field;
+        return get<std::string>(s);
     }
     return "";
   }
@@ -74,15 +92,15 @@ struct OptionField {
   Json json(const S& s) const {
     switch (type) {
       case FieldType::kInt:
-        return s.*int_field;
+        return get<int>(s);
       case FieldType::kU64:
-        return s.*u64_field;
+        return get<uint64_t>(s);
       case FieldType::kDouble:
-        return s.*double_field;
+        return get<double>(s);
       case FieldType::kBool:
-        return s.*bool_field;
+        return get<bool>(s);
       case FieldType::kText:
-        return s.*text_field;
+        return get<std::string>(s);
     }
     return nullptr;
   }
@@ -118,16 +136,16 @@ struct OptionField {
         ((type == FieldType::kInt || type == FieldType::kU64) && v != std::floor(v))) {
       throw Error(name + ": " + format_number(v) + " is out of range (expected " + allowed() + ")");
     }
-    if (type == FieldType::kInt) s.*int_field = static_cast<int>(v);
-    if (type == FieldType::kU64) s.*u64_field = static_cast<uint64_t>(v);  // (integral, inside [lo, hi])
-    if (type == FieldType::kDouble) s.*double_field = v;
+    if (type == FieldType::kInt) get<int>(s) = static_cast<int>(v);
+    if (type == FieldType::kU64) get<uint64_t>(s) = static_cast<uint64_t>(v);  // (integral, inside [lo, hi])
+    if (type == FieldType::kDouble) get<double>(s) = v;
   }
 
   void set_u64(S& s, uint64_t x, bool overflow, const std::string& name) const {
     if (overflow || static_cast<double>(x) < lo || static_cast<double>(x) > hi)
       throw Error(name + ": " + (overflow ? std::string("the value") : std::to_string(x)) +
                   " is out of range (expected " + allowed() + ")");
-    s.*u64_field = x;
+    get<uint64_t>(s) = x;
   }
 
   // Parses `text` as the command line and KEY=VALUE settings give it; throws Error "<name>: ..." naming
@@ -161,16 +179,16 @@ struct OptionField {
       }
       case FieldType::kBool:
         if (t == "true" || t == "1" || t == "on" || t == "yes") {
-          s.*bool_field = true;
+          get<bool>(s) = true;
         } else if (t == "false" || t == "0" || t == "off" || t == "no") {
-          s.*bool_field = false;
+          get<bool>(s) = false;
         } else {
           throw Error(name + ": '" + t + "' is not true or false (1 / 0 also do)");
         }
         return;
       case FieldType::kText:
         if (!allows_choice(t)) throw Error(name + ": '" + t + "' is not " + allowed());
-        s.*text_field = t;
+        get<std::string>(s) = t;
         return;
     }
   }
@@ -193,7 +211,7 @@ struct OptionField {
         return;
       case FieldType::kBool:
         if (!j.is_boolean()) throw Error(name + ": " + j.dump() + " is not true or false");
-        s.*bool_field = j.get<bool>();
+        get<bool>(s) = j.get<bool>();
         return;
       case FieldType::kText:
         if (!j.is_string()) throw Error(name + ": " + j.dump() + " is not text (expected " + allowed() + ")");
@@ -205,15 +223,13 @@ struct OptionField {
   // Throws Error "option <key> ..." when the field's value is outside what it allows (what check() calls).
   void check(const S& s) const {
     if (is_number()) {
-      const double v = type == FieldType::kInt   ? s.*int_field
-                       : type == FieldType::kU64 ? static_cast<double>(s.*u64_field)
-                                                 : s.*double_field;
+      const double v = number(s);
       if (!(v >= lo && v <= hi)) {  // NaN fails too
         throw Error(std::string("option ") + key + " = " + format_number(v) + " is outside [" + format_number(lo) +
                     ", " + format_number(hi) + "]");
       }
-    } else if (type == FieldType::kText && !allows_choice(s.*text_field)) {
-      throw Error(std::string("option ") + key + ": '" + s.*text_field + "' is not " + allowed());
+    } else if (type == FieldType::kText && !allows_choice(get<std::string>(s))) {
+      throw Error(std::string("option ") + key + ": '" + get<std::string>(s) + "' is not " + allowed());
     }
   }
 
@@ -224,12 +240,26 @@ struct OptionField {
   }
 };
 
-// The field of this key (or flag); nullptr when none.
+// The field of this key, flag or symbol; nullptr when none.
 template <class S>
 const OptionField<S>* find_field(const std::vector<OptionField<S>>& fields, const std::string& name) {
   for (const OptionField<S>& f : fields)
-    if (name == f.key || (*f.flag && name == f.flag)) return &f;
+    if (name == f.key || (*f.flag && name == f.flag) || (*f.symbol && name == f.symbol)) return &f;
   return nullptr;
+}
+
+// The fields of a struct N as fields of a struct S that holds an N in `outer` (TrainOptions::augmentation,
+// SolverOptions::ransac): the same keys, flags, ranges and help, so the inner struct's list stays the one
+// place they are written.
+template <class S, class N>
+std::vector<OptionField<S>> lift_fields(const std::vector<OptionField<N>>& inner, N S::*outer) {
+  std::vector<OptionField<S>> out;
+  for (const OptionField<N>& f : inner) {
+    OptionField<S> g{f.key, f.flag, f.unit, f.help, f.type, f.lo, f.hi, f.choices, f.symbol};
+    g.ref = [outer, r = f.ref](S& s) { return r(s.*outer); };
+    out.push_back(std::move(g));
+  }
+  return out;
 }
 
 template <class S>
@@ -266,37 +296,58 @@ void fields_check(const std::vector<OptionField<S>>& fields, const S& s) {
   for (const OptionField<S>& f : fields) f.check(s);
 }
 
+// Where a field lives in S: a member pointer (&S::batch_size, converted implicitly) or a path into a member
+// struct, member(&SolverOptions::ransac, &RansacOptions::hypotheses).
+template <class S, class T>
+struct Member {
+  std::function<void*(S&)> ref = nullptr;
+  Member(T S::*m) : ref([m](S& s) -> void* { return &(s.*m); }) {}  // NOLINT: implicit by design
+  explicit Member(std::function<void*(S&)> r) : ref(std::move(r)) {}
+};
+template <class S, class N, class T>
+Member<S, T> member(N S::*outer, T N::*inner) {
+  return Member<S, T>([outer, inner](S& s) -> void* { return &((s.*outer).*inner); });
+}
+
 // Helpers that build a field (the lists read as tables).
 template <class S>
-OptionField<S> int_field(const char* key, const char* flag, const char* unit, double lo, double hi, int S::*m,
+OptionField<S> int_field(const char* key, const char* flag, const char* unit, double lo, double hi, Member<S, int> m,
                          const char* help) {
   OptionField<S> f{key, flag, unit, help, FieldType::kInt, lo, hi};
-  f.int_field = m;
+  f.ref = std::move(m.ref);
   return f;
 }
 template <class S>
-OptionField<S> u64_field(const char* key, const char* flag, double lo, double hi, uint64_t S::*m, const char* help) {
+OptionField<S> u64_field(const char* key, const char* flag, double lo, double hi, Member<S, uint64_t> m,
+                         const char* help) {
   OptionField<S> f{key, flag, "", help, FieldType::kU64, lo, hi};
-  f.u64_field = m;
+  f.ref = std::move(m.ref);
   return f;
 }
 template <class S>
-OptionField<S> number_field(const char* key, const char* flag, const char* unit, double lo, double hi, double S::*m,
-                            const char* help) {
+OptionField<S> number_field(const char* key, const char* flag, const char* unit, double lo, double hi,
+                            Member<S, double> m, const char* help) {
   OptionField<S> f{key, flag, unit, help, FieldType::kDouble, lo, hi};
-  f.double_field = m;
+  f.ref = std::move(m.ref);
   return f;
 }
 template <class S>
-OptionField<S> bool_field(const char* key, const char* flag, bool S::*m, const char* help) {
+OptionField<S> bool_field(const char* key, const char* flag, Member<S, bool> m, const char* help) {
   OptionField<S> f{key, flag, "", help, FieldType::kBool};
-  f.bool_field = m;
+  f.ref = std::move(m.ref);
   return f;
 }
 template <class S>
-OptionField<S> text_field(const char* key, const char* flag, const char* choices, std::string S::*m, const char* help) {
+OptionField<S> text_field(const char* key, const char* flag, const char* choices, Member<S, std::string> m,
+                          const char* help) {
   OptionField<S> f{key, flag, "", help, FieldType::kText, 0, 0, choices};
-  f.text_field = m;
+  f.ref = std::move(m.ref);
+  return f;
+}
+// The same field with the paper's symbol for it (accepted as a key and shown as the flag's value name).
+template <class S>
+OptionField<S> with_symbol(OptionField<S> f, const char* symbol) {
+  f.symbol = symbol;
   return f;
 }
 

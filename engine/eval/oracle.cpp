@@ -147,12 +147,7 @@ void write_oracle_report(const fs::path& dir, const OracleRun& run, const Oracle
                  {"outlier_mode", options.outlier_mode},
                  {"seed", options.seed},
                  {"grid", {options.grid.cols, options.grid.rows}}};
-  j["solver"] = {{"hypotheses", options.solver.hypotheses},
-                 {"inlier_threshold_px", options.solver.inlier_threshold_px},
-                 {"refinement_steps", options.solver.refinement_steps},
-                 {"refinement_max_inliers", options.solver.refinement_max_inliers},
-                 {"refinement_min_inliers", options.solver.refinement_min_inliers},
-                 {"threads", options.solver.threads}};
+  j["solver"] = fields_to_json(solver_fields(), options.solver);
   save_json_file(dir / "summary.json", j);
   write_pose_estimates(dir / "poses.txt", run.estimates());
 }

@@ -4,27 +4,10 @@
 #include <vector>
 
 #include "core/error.h"
-#include "core/option_fields.h"
 #include "core/options.h"
 
 namespace scr {
 namespace {
-
-// The keys of model.json's "model", read strictly (core/option_fields.h): an integer only integral and in
-// range (not 64.5, not 6.4e11, not true), a number only a number, a flag only true or false. The ranges are
-// check()'s.
-const std::vector<OptionField<ModelConfig>>& model_config_fields() {
-  using M = ModelConfig;
-  static const std::vector<OptionField<M>> fields = {
-      text_field<M>("architecture", "", "table1|local", &M::architecture, "network"),
-      number_field<M>("width", "", "", 0.05, 4.0, &M::width, "channel multiplier"),
-      bool_field<M>("batch_norm", "", &M::batch_norm, "BatchNorm after each layer"),
-      int_field<M>("levels", "", "", 1, 7, &M::levels, "encoder-decoder levels"),
-      int_field<M>("input_width", "", "px", 16, kMaxInputSide, &M::input_width, "network input width"),
-      int_field<M>("input_height", "", "px", 16, kMaxInputSide, &M::input_height, "network input height"),
-  };
-  return fields;
-}
 
 // `key` of `j` as text ("" when absent or null); anything else is an error naming the file and the key.
 std::string text_at(const Json& j, const char* key, const std::string& where) {
@@ -36,18 +19,30 @@ std::string text_at(const Json& j, const char* key, const std::string& where) {
 
 }  // namespace
 
+const std::vector<OptionField<ModelConfig>>& model_config_fields() {
+  using M = ModelConfig;
+  static const std::vector<OptionField<M>> fields = {
+      text_field<M>("architecture", "architecture", "table1|local", &M::architecture,
+                    "network: table1 (the paper's full-frame encoder-decoder, output at the input's resolution) or "
+                    "local (a shallow network of small receptive field, one output per 8 x 8 input pixels)"),
+      number_field<M>("width", "width", "", 0.05, 4.0, &M::width, "network width multiplier (1 = the paper's)"),
+      bool_field<M>("batch_norm", "batch-norm", &M::batch_norm, "BatchNorm after each layer (not in the paper)"),
+      int_field<M>("levels", "levels", "", 1, 7, &M::levels,
+                   "encoder-decoder levels (7 = the paper's Table 1; fewer leave the deepest out)"),
+      int_field<M>("input_width", "input-width", "px", 16, kMaxInputSide, &M::input_width, "network input width"),
+      int_field<M>("input_height", "input-height", "px", 16, kMaxInputSide, &M::input_height, "network input height"),
+  };
+  return fields;
+}
+
 int output_stride_of(const std::string& architecture) { return architecture == kLocal ? 8 : 1; }
 int ModelConfig::output_width() const { return (input_width + output_stride() - 1) / output_stride(); }
 int ModelConfig::output_height() const { return (input_height + output_stride() - 1) / output_stride(); }
 
 Json ModelConfig::to_json() const {
-  return {{"architecture", architecture},
-          {"width", width},
-          {"batch_norm", batch_norm},
-          {"levels", levels},
-          {"input_width", input_width},
-          {"input_height", input_height},
-          {"centre", {centre.x(), centre.y(), centre.z()}}};
+  Json j = fields_to_json(model_config_fields(), *this);
+  j["centre"] = {centre.x(), centre.y(), centre.z()};
+  return j;
 }
 
 ModelConfig ModelConfig::from_json(const Json& j, const std::string& where) {
@@ -74,12 +69,7 @@ ModelConfig ModelConfig::from_json(const Json& j, const std::string& where) {
 }
 
 void ModelConfig::check() const {
-  check_that(architecture == kTable1 || architecture == kLocal, "architecture",
-             "'" + architecture + "' is not table1 or local");
-  check_range("width", width, 0.05, 4.0);
-  check_range("levels", levels, 1, 7);
-  check_range("input_width", input_width, 16, kMaxInputSide);
-  check_range("input_height", input_height, 16, kMaxInputSide);
+  fields_check(model_config_fields(), *this);  // each field's range or choices
   check_that(input_width % output_stride() == 0 && input_height % output_stride() == 0, "input_width x input_height",
              "must be multiples of " + std::to_string(output_stride()) + " for the " + architecture + " network");
   check_that(int64_t{input_width} * input_height <= kMaxInputPixels, "input_width x input_height",

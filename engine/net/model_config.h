@@ -10,6 +10,7 @@
 
 #include "core/fs.h"
 #include "core/json_io.h"
+#include "core/option_fields.h"
 #include "geometry/camera.h"
 
 namespace scr {
@@ -42,10 +43,15 @@ struct ModelConfig {
   // The prediction's size: the input's over the stride, rounded up (the stride-2 layers round up).
   int output_width() const;
   int output_height() const;
-  Json to_json() const;
+  Json to_json() const;  // the fields of model_config_fields() and the centre
   static ModelConfig from_json(const Json& j, const std::string& where);
-  void check() const;
+  void check() const;  // each field's range (model_config_fields()), the stride and pixel rules, a finite centre
 };
+
+// ModelConfig's fields but the centre (core/option_fields.h): the keys of model.json's "model", read strictly
+// (an integer only integral and in range, not 64.5, not 6.4e11, not true), and, lifted into TrainOptions (which
+// holds a ModelConfig), the training config's keys and `scr train`'s flags for the network.
+const std::vector<OptionField<ModelConfig>>& model_config_fields();
 
 // What a model was trained on (model.json's "training_scene", written by scr train): what the commands that
 // use the model compare the scene and the images they are given with. Models from before the record have

@@ -132,7 +132,7 @@ EvaluationRun evaluate_model(const Scene& scene, const Model& model, const Evalu
     e.pose.image = scene.image_name(ids[i]);
     e.network_ms = r.network_ms;
     e.truth_inliers = PnpProblem(r.correspondences, full)
-                          .count_inliers(f->world_from_cam.inverse(), options.solver.inlier_threshold_px);
+                          .count_inliers(f->world_from_cam.inverse(), options.solver.ransac.inlier_threshold_px);
     // The ground truth where the network predicts (at an output stride: each block's centre).
     if (stride > 1) f->coords = truth_at_stride(*f, stride);
     CoordinateAccuracy acc = coordinate_accuracy(r.coords, f->coords, options.coordinate_thresholds_m);

@@ -47,8 +47,8 @@ bool opencv_solve(const std::vector<Correspondence>& correspondences, const Pinh
   std::vector<int> inliers;
   bool ok = false;
   try {
-    ok = cv::solvePnPRansac(object, image, k, cv::noArray(), rvec, tvec, false, so.hypotheses,
-                            static_cast<float>(so.inlier_threshold_px), confidence, inliers, cv::SOLVEPNP_P3P);
+    ok = cv::solvePnPRansac(object, image, k, cv::noArray(), rvec, tvec, false, so.ransac.hypotheses,
+                            static_cast<float>(so.ransac.inlier_threshold_px), confidence, inliers, cv::SOLVEPNP_P3P);
     if (ok && refine_lm && inliers.size() >= 4) {
       std::vector<cv::Point3d> obj_in;
       std::vector<cv::Point2d> img_in;
@@ -143,7 +143,7 @@ std::vector<SolverBenchRow> run_solver_bench(const SolverBenchOptions& o,
 
       auto run_ours = [&](int threads) {
         SolverOptions so = o.solver;
-        so.threads = threads;
+        so.ransac.threads = threads;
         Sample s;
         auto t0 = Clock::now();
         SolverResult r = solve_pose(p.correspondences, camera, so, seed);

@@ -172,12 +172,23 @@ Hypothesis draw_hypothesis(const PnpProblem& problem, Rng& rng, double tau_px, i
   return h;
 }
 
-void RansacOptions::check() const {
-  check_range("hypotheses", hypotheses, 1, 1000000);
-  check_range("inlier_threshold_px", inlier_threshold_px, 1e-6, 1e6);
-  check_range("max_draws_per_hypothesis", max_draws_per_hypothesis, 1, 1000000);
-  check_range("threads", threads, 0, 1024);
+const std::vector<OptionField<RansacOptions>>& ransac_option_fields() {
+  using R = RansacOptions;
+  static const std::vector<OptionField<R>> fields = {
+      with_symbol(int_field<R>("hypotheses", "hypotheses", "", 1, 1e6, &R::hypotheses, "pose hypotheses per frame"),
+                  "K"),
+      with_symbol(number_field<R>("inlier_threshold_px", "tau", "px", 1e-6, 1e6, &R::inlier_threshold_px,
+                                  "inlier threshold, original image pixels"),
+                  "tau"),
+      int_field<R>("max_draws_per_hypothesis", "max-draws", "", 1, 1e6, &R::max_draws_per_hypothesis,
+                   "draws of 4 correspondences before a hypothesis is given up"),
+      int_field<R>("threads", "threads", "", 0, 1024, &R::threads,
+                   "solver threads per frame (0 = all cores); the pose does not depend on it"),
+  };
+  return fields;
 }
+
+void RansacOptions::check() const { fields_check(ransac_option_fields(), *this); }
 
 int resolve_threads(int threads) {
   if (threads > 0) return threads;

@@ -10,6 +10,7 @@
 #include <functional>
 #include <vector>
 
+#include "core/option_fields.h"
 #include "core/rng.h"
 #include "geometry/camera.h"
 #include "geometry/rigid.h"
@@ -73,13 +74,16 @@ struct Hypothesis {
 Hypothesis draw_hypothesis(const PnpProblem& problem, Rng& rng, double tau_px, int max_draws);
 
 struct RansacOptions {
-  int hypotheses = 256;               // K
-  double inlier_threshold_px = 10;    // tau, original image pixels
-  int max_draws_per_hypothesis = 10;  // draw cap per hypothesis: at most 10 K draws in all
+  int hypotheses = 256;               // K: pose hypotheses per frame
+  double inlier_threshold_px = 10;    // tau: inlier reprojection error, original image pixels
+  int max_draws_per_hypothesis = 10;  // a hypothesis is given up after this many failed draws (10 K in all)
   int threads = 1;                    // 1 = the calling thread only; 0 = all hardware threads
 
-  void check() const;
+  void check() const;  // each field's range (ransac_option_fields())
 };
+// RansacOptions' fields (core/option_fields.h): their keys, `scr`'s flags, the paper's symbols and ranges.
+// SolverOptions holds a RansacOptions and lists these among its own (solver_fields()).
+const std::vector<OptionField<RansacOptions>>& ransac_option_fields();
 
 struct RansacOutput {
   std::vector<Hypothesis> hypotheses;  // all K, in order

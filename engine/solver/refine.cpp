@@ -7,12 +7,22 @@
 
 namespace scr {
 
-void RefineOptions::check() const {
-  check_range("refine.max_iterations", max_iterations, 1, 1000);
-  check_range("refine.initial_damping", initial_damping, 1e-300, 1e6);
-  check_range("refine.min_step", min_step, 0.0, 1.0);
-  check_range("refine.min_relative_decrease", min_relative_decrease, 0.0, 1.0);
+const std::vector<OptionField<RefineOptions>>& refine_option_fields() {
+  using R = RefineOptions;
+  static const std::vector<OptionField<R>> fields = {
+      int_field<R>("refine_max_iterations", "refine-iterations", "", 1, 1000, &R::max_iterations,
+                   "Levenberg-Marquardt iterations per refinement step at most"),
+      number_field<R>("refine_initial_damping", "refine-damping", "", 1e-300, 1e6, &R::initial_damping,
+                      "Levenberg-Marquardt's first damping, relative to diag(J^T J)"),
+      number_field<R>("refine_min_step", "refine-min-step", "", 0, 1, &R::min_step,
+                      "a refinement step stops when its update (radians and metres) is below this"),
+      number_field<R>("refine_min_relative_decrease", "refine-min-decrease", "", 0, 1, &R::min_relative_decrease,
+                      "a refinement step stops when an update lowers the cost by less than this share"),
+  };
+  return fields;
 }
+
+void RefineOptions::check() const { fields_check(refine_option_fields(), *this); }
 
 namespace {
 

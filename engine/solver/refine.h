@@ -4,6 +4,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
+
+#include "core/option_fields.h"
 
 #include "geometry/camera.h"
 #include "geometry/rigid.h"
@@ -11,13 +14,15 @@
 namespace scr {
 
 struct RefineOptions {
-  int max_iterations = 10;               // LM iterations (accepted or rejected steps); [1, 1000]
-  double initial_damping = 1e-4;         // lambda of the first iteration, relative to diag(J^T J); (0, 1e6]
-  double min_step = 1e-10;               // stop when |delta| (radians and metres) is below this; [0, 1]
+  int max_iterations = 10;               // LM iterations (accepted or rejected steps)
+  double initial_damping = 1e-4;         // lambda of the first iteration, relative to diag(J^T J)
+  double min_step = 1e-10;               // stop when |delta| (radians and metres) is below this
   double min_relative_decrease = 1e-10;  // stop when an accepted step lowers the cost by less than this share
 
-  void check() const;
+  void check() const;  // each field's range (refine_option_fields())
 };
+// RefineOptions' fields (core/option_fields.h), keyed refine_* as SolverOptions (which holds one) lists them.
+const std::vector<OptionField<RefineOptions>>& refine_option_fields();
 
 struct RefineReport {
   int iterations = 0;         // iterations run

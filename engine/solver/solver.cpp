@@ -5,7 +5,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/options.h"
 #include "core/rng.h"
 #include "solver/ransac.h"
 
@@ -21,57 +20,26 @@ constexpr uint64_t kRefinementStream = ~0ull;
 
 }  // namespace
 
-const std::vector<SolverField>& solver_fields() {
+const std::vector<OptionField<SolverOptions>>& solver_fields() {
   using O = SolverOptions;
-  static const std::vector<SolverField> fields = {
-      {"hypotheses", "hypotheses", "K", "", "pose hypotheses per frame", true, 1, 1e6, &O::hypotheses, nullptr},
-      {"inlier_threshold_px", "tau", "tau", "px", "inlier threshold, original image pixels", false, 1e-6, 1e6, nullptr,
-       &O::inlier_threshold_px},
-      {"refinement_steps", "refinement-steps", "R", "", "refinement steps at most", true, 0, 1000, &O::refinement_steps,
-       nullptr},
-      {"refinement_max_inliers", "refinement-inliers", "P", "", "inliers per refinement step at most", true, 3, 1e6,
-       &O::refinement_max_inliers, nullptr},
-      {"refinement_min_inliers", "refinement-min-inliers", "Q", "", "stop refining below this many inliers", true, 3,
-       1e6, &O::refinement_min_inliers, nullptr},
-      {"threads", "threads", "", "", "solver threads per frame (0 = all cores); the pose does not depend on it", true,
-       0, 1024, &O::threads, nullptr},
-  };
+  static const std::vector<OptionField<O>> fields = [] {
+    std::vector<OptionField<O>> f = lift_fields(ransac_option_fields(), &O::ransac);
+    f.push_back(with_symbol(int_field<O>("refinement_steps", "refinement-steps", "", 0, 1000, &O::refinement_steps,
+                                         "refinement steps at most"),
+                            "R"));
+    f.push_back(with_symbol(int_field<O>("refinement_max_inliers", "refinement-inliers", "", 3, 1e6,
+                                         &O::refinement_max_inliers, "inliers per refinement step at most"),
+                            "P"));
+    f.push_back(with_symbol(int_field<O>("refinement_min_inliers", "refinement-min-inliers", "", 3, 1e6,
+                                         &O::refinement_min_inliers, "stop refining below this many inliers"),
+                            "Q"));
+    for (OptionField<O>& r : lift_fields(refine_option_fields(), &O::refine)) f.push_back(std::move(r));
+    return f;
+  }();
   return fields;
 }
 
-const SolverField* find_solver_field(const std::string& name) {
-  for (const SolverField& f : solver_fields())
-    if (name == f.key || name == f.flag || (f.symbol[0] && name == f.symbol)) return &f;
-  return nullptr;
-}
-
-void SolverField::set(SolverOptions& o, double value, const std::string& name) const {
-  if (integer && value != std::floor(value))
-    throw Error("option " + name + ": " + format(value) + " is not an integer");
-  if (!(value >= lo && value <= hi))  // NaN fails too
-    throw Error("option " + name + " = " + format(value) + " is outside [" + format(lo) + ", " + format(hi) + "]");
-  if (integer)
-    o.*int_field = static_cast<int>(value);
-  else
-    o.*double_field = value;
-}
-
-std::string SolverField::format(double value) const {
-  std::ostringstream os;
-  os << value;
-  return os.str();
-}
-
-void SolverOptions::check() const {
-  for (const SolverField& f : solver_fields()) {
-    const double v = f.get(*this);
-    if (!(v >= f.lo && v <= f.hi))
-      throw Error("option " + std::string(f.key) + " = " + f.format(v) + " is outside [" + f.format(f.lo) + ", " +
-                  f.format(f.hi) + "]");
-  }
-  check_range("max_draws_per_hypothesis", max_draws_per_hypothesis, 1, 1000000);
-  refine.check();
-}
+void SolverOptions::check() const { fields_check(solver_fields(), *this); }
 
 const char* to_string(SolverStatus status) {
   switch (status) {
@@ -112,13 +80,8 @@ SolverResult solve_pose(const std::vector<Correspondence>& correspondences, cons
     return finish(SolverStatus::kTooFewCorrespondences, os.str());
   }
 
-  RansacOptions ro;
-  ro.hypotheses = options.hypotheses;
-  ro.inlier_threshold_px = options.inlier_threshold_px;
-  ro.max_draws_per_hypothesis = options.max_draws_per_hypothesis;
-  ro.threads = options.threads;
   RansacOutput ransac;
-  run_ransac(problem, ro, seed, &ransac);
+  run_ransac(problem, options.ransac, seed, &ransac);
   result.timings.sampling_ms = ransac.sampling_ms;
   result.timings.scoring_ms = ransac.scoring_ms;
   result.valid_hypotheses = ransac.valid;
@@ -150,7 +113,7 @@ SolverResult solve_pose(const std::vector<Correspondence>& correspondences, cons
   const int n = problem.size();
   std::vector<int> inliers(n), previous, pool(n), used;
   used.reserve(std::min(n, options.refinement_max_inliers));
-  const double tau = options.inlier_threshold_px;
+  const double tau = options.ransac.inlier_threshold_px;
   const uint64_t refine_seed = Rng::derive(seed, kRefinementStream);
   for (int step = 0; step < options.refinement_steps; ++step) {
     const int count = problem.collect_inliers(pose, tau, inliers.data());

@@ -8,50 +8,31 @@
 #include <string>
 #include <vector>
 
+#include "core/option_fields.h"
 #include "geometry/camera.h"
 #include "geometry/rigid.h"
 #include "solver/correspondences.h"
+#include "solver/ransac.h"
 #include "solver/refine.h"
 
 namespace scr {
 
 struct SolverOptions {
-  int hypotheses = 256;               // K: pose hypotheses per frame
-  double inlier_threshold_px = 10;    // tau: inlier reprojection error, original image pixels
-  int refinement_steps = 8;           // R: refinement steps at most
-  int refinement_max_inliers = 100;   // P: inliers used per refinement step at most (sampled)
-  int refinement_min_inliers = 50;    // Q: refinement stops when the pose has fewer inliers than this
-  int max_draws_per_hypothesis = 10;  // a hypothesis is given up after this many failed draws (10 K in all)
-  int threads = 1;                    // 1 = the calling thread only; 0 = all hardware threads
-  bool trace = false;                 // record every hypothesis and refinement step in SolverResult::trace
-  RefineOptions refine;               // Levenberg-Marquardt per refinement step
+  RansacOptions ransac;              // K, tau, the draw cap and the threads (solver/ransac.h)
+  int refinement_steps = 8;          // R: refinement steps at most
+  int refinement_max_inliers = 100;  // P: inliers used per refinement step at most (sampled)
+  int refinement_min_inliers = 50;   // Q: refinement stops when the pose has fewer inliers than this
+  bool trace = false;                // record every hypothesis and refinement step in SolverResult::trace
+  RefineOptions refine;              // Levenberg-Marquardt per refinement step (solver/refine.h)
 
-  void check() const;  // throws scr::Error naming the field (the ranges of solver_fields() and the rest)
+  void check() const;  // throws scr::Error naming the field (the ranges of solver_fields())
 };
 
-// The user-facing fields of SolverOptions, the one place their names, unit, help and range are written:
-// `scr`'s flags (--hypotheses, --tau, ...), scr-studio's --solver KEY=VALUE and the RANSAC player's editors,
-// the Studio's state JSON and SolverOptions::check() all read this list. Defaults are the struct's.
-struct SolverField {
-  const char* key;     // config / KEY=VALUE / JSON name, e.g. "inlier_threshold_px"
-  const char* flag;    // scr's flag without "--", e.g. "tau"
-  const char* symbol;  // the paper's symbol (K, tau, R, P, Q; also accepted as KEY), "" if none
-  const char* unit;    // "px", "" if none
-  const char* help;
-  bool integer;
-  double lo, hi;  // the allowed range
-  int SolverOptions::*int_field = nullptr;
-  double SolverOptions::*double_field = nullptr;
-
-  double get(const SolverOptions& o) const { return integer ? o.*int_field : o.*double_field; }
-  // Sets the field; throws scr::Error naming `name` when `value` is not an integer where one is needed or is
-  // outside [lo, hi].
-  void set(SolverOptions& o, double value, const std::string& name) const;
-  std::string format(double value) const;  // "256", "10"
-};
-const std::vector<SolverField>& solver_fields();
-// The field with this key, flag or symbol; nullptr if none.
-const SolverField* find_solver_field(const std::string& name);
+// The user-facing fields of SolverOptions, RansacOptions' and RefineOptions' included: the one table of their
+// keys, flags, the paper's symbols (K, tau, R, P, Q: also accepted as keys), ranges and help. `scr`'s flags
+// (--hypotheses, --tau, ...), scr-studio's --solver KEY=VALUE and the RANSAC player's editors, the Studio's
+// state JSON and SolverOptions::check() all read it. Defaults are the structs'. `trace` is not a user option.
+const std::vector<OptionField<SolverOptions>>& solver_fields();
 
 enum class SolverStatus {
   kOk,                     // a pose was found
@@ -111,7 +92,7 @@ struct SolverResult {
 };
 
 // Algorithm 1. `correspondences` carry pixels in the original image's units; `camera` is that image's colour
-// camera. The same seed gives the same pose bit for bit whatever options.threads is. Never throws for bad data
+// camera. The same seed gives the same pose bit for bit whatever options.ransac.threads is. Never throws for bad data
 // (status says what went wrong); throws scr::Error for invalid options.
 SolverResult solve_pose(const std::vector<Correspondence>& correspondences, const PinholeCamera& camera,
                         const SolverOptions& options, uint64_t seed);

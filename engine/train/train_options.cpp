@@ -14,86 +14,87 @@ namespace scr {
 const std::vector<OptionField<TrainOptions>>& train_option_fields() {
   using T = TrainOptions;
   // Key, flag, (unit,) range or choices, member, help. The ranges are check()'s; the cross-field rules are in
-  // check() below. "augmentation" is AugmentOptions' own list (augment_option_fields()).
-  static const std::vector<OptionField<T>> fields = {
-      text_field<T>("preset", "", "paper|cpu|cpu-table1|custom", &T::preset,
-                    "the preset these values started from (scr train --preset picks one)"),
-      text_field<T>("architecture", "architecture", "table1|local", &T::architecture,
-                    "network: table1 (the paper's full-frame encoder-decoder, output at the input's resolution) or "
-                    "local (a shallow network of small receptive field, one output per 8 x 8 input pixels)"),
-      number_field<T>("width", "width", "", 0.05, 4.0, &T::width, "network width multiplier (1 = the paper's)"),
-      bool_field<T>("batch_norm", "batch-norm", &T::batch_norm, "BatchNorm after each layer (not in the paper)"),
-      int_field<T>("levels", "levels", "", 1, 7, &T::levels,
-                   "encoder-decoder levels (7 = the paper's Table 1; fewer leave the deepest out)"),
-      int_field<T>("input_width", "input-width", "px", 16, kMaxInputSide, &T::input_width, "network input width"),
-      int_field<T>("input_height", "input-height", "px", 16, kMaxInputSide, &T::input_height, "network input height"),
-      number_field<T>("learning_rate", "lr", "", 1e-8, 1.0, &T::learning_rate, "initial learning rate (Adam)"),
-      number_field<T>("beta1", "beta1", "", 0.0, 0.9999, &T::beta1, "Adam's beta1"),
-      number_field<T>("beta2", "beta2", "", 0.0, 0.999999, &T::beta2, "Adam's beta2"),
-      number_field<T>("eps", "eps", "", 1e-12, 1e-2, &T::eps, "Adam's epsilon"),
-      text_field<T>("schedule", "schedule", "step|cosine", &T::schedule,
-                    "learning-rate schedule: step (times lr_decay every lr_decay_epochs) or cosine (to "
-                    "lr_min_factor, after the warm-up)"),
-      number_field<T>("lr_decay", "lr-decay", "", 0.0, 1.0, &T::lr_decay, "step schedule: the factor"),
-      number_field<T>("lr_decay_epochs", "lr-decay-epochs", "", 1e-3, 1e9, &T::lr_decay_epochs,
-                      "step schedule: epochs between decays"),
-      number_field<T>("lr_min_factor", "lr-min-factor", "", 0.0, 1.0, &T::lr_min_factor,
-                      "cosine schedule: the last rate over the first"),
-      int_field<T>("warmup_steps", "warmup-steps", "", 0, 100000000, &T::warmup_steps, "steps of linear warm-up"),
-      int_field<T>("batch_size", "batch", "", 1, 4096, &T::batch_size, "images per step (with crops: crops per step)"),
-      int_field<T>("crop_width", "crop-width", "px", 0, kMaxInputSide, &T::crop_width,
-                   "train on crop_width x crop_height windows of the augmented views (local network; multiples of its "
-                   "output stride; 0: whole views)"),
-      int_field<T>("crop_height", "crop-height", "px", 0, kMaxInputSide, &T::crop_height, "the crops' height"),
-      int_field<T>("crops_per_view", "crops-per-view", "", 1, 4096, &T::crops_per_view,
-                   "crops of each augmented view (a step sees batch / crops_per_view views)"),
-      number_field<T>("epochs", "epochs", "", 1e-3, 1e9, &T::epochs, "run length in epochs (when max_steps is 0)"),
-      int_field<T>("max_steps", "steps", "", 0, 2000000000, &T::max_steps,
-                   "run length in steps (0: epochs decide; --steps overrides epochs)"),
-      number_field<T>("minutes", "minutes", "min", 0.0, 1e6, &T::minutes,
-                      "run length in time: train for this many minutes, the steps fitted to the measured step rate "
-                      "and the schedule to the steps (0: max_steps or epochs decide)"),
-      int_field<T>("buffer_views", "buffer-views", "", 0, 10000000, &T::buffer_views,
-                   "head phase (local network): augmented views whose features fill the buffer (0: no head phase)"),
-      int_field<T>("head_steps", "head-steps", "", 0, 100000000, &T::head_steps,
-                   "head phase: steps on the buffer (with --minutes only the provisional length)"),
-      int_field<T>("head_batch", "head-batch", "", 1, 1000000, &T::head_batch, "head phase: pixels per step"),
-      number_field<T>("head_learning_rate", "head-lr", "", 1e-8, 1.0, &T::head_learning_rate,
-                      "head phase: Adam's rate after the warm-up"),
-      number_field<T>("head_minutes", "head-minutes", "min", 0.0, 1e6, &T::head_minutes,
-                      "head phase under a time budget: the last this many minutes of --minutes (buffer included)"),
-      number_field<T>("ray_angle_weight", "ray-angle-weight", "", 0.0, 100.0, &T::ray_angle_weight,
-                      "add this times the mean ray angle error (pixels of each sample's image) to the loss (metres "
-                      "per pixel; 0 = eq. 1 only, the paper's; docs/training.md)"),
-      number_field<T>("loss_clamp_m", "loss-clamp", "m", 0.0, 1000.0, &T::loss_clamp_m,
-                      "soft clamp of eq. 1: a pixel's error d counts as d up to this many metres and as sqrt(M d) "
-                      "beyond, so gross errors pull less (0 = eq. 1, the paper's)"),
-      text_field<T>("precision", "precision", "fp32|bf16|auto", &T::precision,
-                    "bf16 = autocast (bf16 convolutions, float32 weights, Adam state, loss and output layer); auto = "
-                    "bf16 where the CPU reports avx512_bf16 or amx_bf16, fp32 elsewhere and on cuda"),
-      bool_field<T>("channels_last", "channels-last", &T::channels_last,
-                    "channels-last memory format for weights and inputs"),
-      bool_field<T>("augment", "", &T::augment, "2D / 3D augmentation (scr train --no-augment turns it off)"),
-      int_field<T>("workers", "workers", "", 1, 256, &T::workers, "data / augmentation threads"),
-      int_field<T>("prefetch", "prefetch", "", 1, 1024, &T::prefetch, "batches prepared ahead of the optimiser"),
-      int_field<T>("frame_memory_mb", "frame-memory", "MB", 0, 100000000, &T::frame_memory_mb,
-                   "memory for the training frames kept resident, MB; the others are read from the scene and "
-                   "the coordinate cache at each use (0: an eighth of the machine's memory, at most 2048)"),
-      int_field<T>("torch_threads", "threads", "", 0, 1024, &T::torch_threads,
-                   "LibTorch intra-op threads (0 = its default)"),
-      int_field<T>("replicas", "replicas", "", 1, 64, &T::replicas,
-                   "CPU data parallel: network copies, one thread each, sharing the batch (1 = none)"),
-      int_field<T>("log_every", "log-every", "", 1, 100000000, &T::log_every, "steps between metrics-log lines"),
-      int_field<T>("validate_every", "validate-every", "", 0, 100000000, &T::validate_every,
-                   "steps between validations (0: only at the end)"),
-      int_field<T>("validation_frames", "validation-frames", "", 1, 100000, &T::validation_frames,
-                   "test frames used by validation"),
-      int_field<T>("checkpoint_every", "checkpoint-every", "", 1, 100000000, &T::checkpoint_every,
-                   "steps between checkpoints (also on stop and at the end)"),
-      u64_field<T>("seed", "seed", 0, 18446744073709549568.0, &T::seed,  // the largest double below 2^64
-                   "seed of initialisation, frame order and augmentation"),
-      text_field<T>("device", "device", "cpu|cuda|auto", &T::device, "cpu | cuda | auto (cuda when available)"),
-  };
+  // check() below. "augmentation" is AugmentOptions' own list (augment_option_fields()); the network's fields
+  // are ModelConfig's (model_config_fields()), lifted after the preset.
+  static const std::vector<OptionField<T>> fields = [] {
+    std::vector<OptionField<T>> f = {
+        text_field<T>("preset", "", "paper|cpu|cpu-table1|custom", &T::preset,
+                      "the preset these values started from (scr train --preset picks one)"),
+    };
+    for (OptionField<T>& m : lift_fields(model_config_fields(), &T::model)) f.push_back(std::move(m));
+    const std::vector<OptionField<T>> rest = {
+        number_field<T>("learning_rate", "lr", "", 1e-8, 1.0, &T::learning_rate, "initial learning rate (Adam)"),
+        number_field<T>("beta1", "beta1", "", 0.0, 0.9999, &T::beta1, "Adam's beta1"),
+        number_field<T>("beta2", "beta2", "", 0.0, 0.999999, &T::beta2, "Adam's beta2"),
+        number_field<T>("eps", "eps", "", 1e-12, 1e-2, &T::eps, "Adam's epsilon"),
+        text_field<T>("schedule", "schedule", "step|cosine", &T::schedule,
+                      "learning-rate schedule: step (times lr_decay every lr_decay_epochs) or cosine (to "
+                      "lr_min_factor, after the warm-up)"),
+        number_field<T>("lr_decay", "lr-decay", "", 0.0, 1.0, &T::lr_decay, "step schedule: the factor"),
+        number_field<T>("lr_decay_epochs", "lr-decay-epochs", "", 1e-3, 1e9, &T::lr_decay_epochs,
+                        "step schedule: epochs between decays"),
+        number_field<T>("lr_min_factor", "lr-min-factor", "", 0.0, 1.0, &T::lr_min_factor,
+                        "cosine schedule: the last rate over the first"),
+        int_field<T>("warmup_steps", "warmup-steps", "", 0, 100000000, &T::warmup_steps, "steps of linear warm-up"),
+        int_field<T>("batch_size", "batch", "", 1, 4096, &T::batch_size,
+                     "images per step (with crops: crops per step)"),
+        int_field<T>(
+            "crop_width", "crop-width", "px", 0, kMaxInputSide, &T::crop_width,
+            "train on crop_width x crop_height windows of the augmented views (local network; multiples of its "
+            "output stride; 0: whole views)"),
+        int_field<T>("crop_height", "crop-height", "px", 0, kMaxInputSide, &T::crop_height, "the crops' height"),
+        int_field<T>("crops_per_view", "crops-per-view", "", 1, 4096, &T::crops_per_view,
+                     "crops of each augmented view (a step sees batch / crops_per_view views)"),
+        number_field<T>("epochs", "epochs", "", 1e-3, 1e9, &T::epochs, "run length in epochs (when max_steps is 0)"),
+        int_field<T>("max_steps", "steps", "", 0, 2000000000, &T::max_steps,
+                     "run length in steps (0: epochs decide; --steps overrides epochs)"),
+        number_field<T>("minutes", "minutes", "min", 0.0, 1e6, &T::minutes,
+                        "run length in time: train for this many minutes, the steps fitted to the measured step rate "
+                        "and the schedule to the steps (0: max_steps or epochs decide)"),
+        int_field<T>("buffer_views", "buffer-views", "", 0, 10000000, &T::buffer_views,
+                     "head phase (local network): augmented views whose features fill the buffer (0: no head phase)"),
+        int_field<T>("head_steps", "head-steps", "", 0, 100000000, &T::head_steps,
+                     "head phase: steps on the buffer (with --minutes only the provisional length)"),
+        int_field<T>("head_batch", "head-batch", "", 1, 1000000, &T::head_batch, "head phase: pixels per step"),
+        number_field<T>("head_learning_rate", "head-lr", "", 1e-8, 1.0, &T::head_learning_rate,
+                        "head phase: Adam's rate after the warm-up"),
+        number_field<T>("head_minutes", "head-minutes", "min", 0.0, 1e6, &T::head_minutes,
+                        "head phase under a time budget: the last this many minutes of --minutes (buffer included)"),
+        number_field<T>("ray_angle_weight", "ray-angle-weight", "", 0.0, 100.0, &T::ray_angle_weight,
+                        "add this times the mean ray angle error (pixels of each sample's image) to the loss (metres "
+                        "per pixel; 0 = eq. 1 only, the paper's; docs/training.md)"),
+        number_field<T>("loss_clamp_m", "loss-clamp", "m", 0.0, 1000.0, &T::loss_clamp_m,
+                        "soft clamp of eq. 1: a pixel's error d counts as d up to this many metres and as sqrt(M d) "
+                        "beyond, so gross errors pull less (0 = eq. 1, the paper's)"),
+        text_field<T>("precision", "precision", "fp32|bf16|auto", &T::precision,
+                      "bf16 = autocast (bf16 convolutions, float32 weights, Adam state, loss and output layer); auto = "
+                      "bf16 where the CPU reports avx512_bf16 or amx_bf16, fp32 elsewhere and on cuda"),
+        bool_field<T>("channels_last", "channels-last", &T::channels_last,
+                      "channels-last memory format for weights and inputs"),
+        bool_field<T>("augment", "", &T::augment, "2D / 3D augmentation (scr train --no-augment turns it off)"),
+        int_field<T>("workers", "workers", "", 1, 256, &T::workers, "data / augmentation threads"),
+        int_field<T>("prefetch", "prefetch", "", 1, 1024, &T::prefetch, "batches prepared ahead of the optimiser"),
+        int_field<T>("frame_memory_mb", "frame-memory", "MB", 0, 100000000, &T::frame_memory_mb,
+                     "memory for the training frames kept resident, MB; the others are read from the scene and "
+                     "the coordinate cache at each use (0: an eighth of the machine's memory, at most 2048)"),
+        int_field<T>("torch_threads", "threads", "", 0, 1024, &T::torch_threads,
+                     "LibTorch intra-op threads (0 = its default)"),
+        int_field<T>("replicas", "replicas", "", 1, 64, &T::replicas,
+                     "CPU data parallel: network copies, one thread each, sharing the batch (1 = none)"),
+        int_field<T>("log_every", "log-every", "", 1, 100000000, &T::log_every, "steps between metrics-log lines"),
+        int_field<T>("validate_every", "validate-every", "", 0, 100000000, &T::validate_every,
+                     "steps between validations (0: only at the end)"),
+        int_field<T>("validation_frames", "validation-frames", "", 1, 100000, &T::validation_frames,
+                     "test frames used by validation"),
+        int_field<T>("checkpoint_every", "checkpoint-every", "", 1, 100000000, &T::checkpoint_every,
+                     "steps between checkpoints (also on stop and at the end)"),
+        u64_field<T>("seed", "seed", 0, 18446744073709549568.0, &T::seed,  // the largest double below 2^64
+                     "seed of initialisation, frame order and augmentation"),
+        text_field<T>("device", "device", "cpu|cuda|auto", &T::device, "cpu | cuda | auto (cuda when available)"),
+    };
+    f.insert(f.end(), rest.begin(), rest.end());
+    return f;
+  }();
   return fields;
 }
 
@@ -116,11 +117,11 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     // soft-clamped at 0.5 m (gross errors pull less: 8.3 against 9.3 cm at 3900 steps, item 34). 12000 steps:
     // 7.5 minutes on a 2-core Zen 4 with bf16, 19 in fp32 on an AVX2-only one (docs/benchmarks.md).
     o.preset = "cpu-table1";
-    o.width = 0.5;
-    o.levels = 4;
-    o.batch_norm = true;
-    o.input_width = 64;
-    o.input_height = 48;
+    o.model.width = 0.5;
+    o.model.levels = 4;
+    o.model.batch_norm = true;
+    o.model.input_width = 64;
+    o.model.input_height = 48;
     o.learning_rate = 2e-3;
     o.schedule = "cosine";
     o.warmup_steps = 100;
@@ -146,17 +147,17 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
   if (name == "cpu") {
     // 15 minutes on the machine it runs on (docs/training.md items 40-): the local network (output stride 8,
     // a 60-pixel receptive field: a third of the 192-pixel-high input) at 256x192, BatchNorm, bf16 where the
-    // CPU has it, batch 16 on one network of two LibTorch threads, Adam 5e-3 with 100 warm-up steps and a
-    // cosine decay, eq. 1 soft-clamped at 0.5 m; 2D augmentation on every sample (scale 0.67-1.5, rotation
+    // CPU has it, batch 16 on one network of two LibTorch threads, Adam 5e-3 with 100 warm-up
+    // steps and a cosine decay, eq. 1 soft-clamped at 0.5 m; 2D augmentation on every sample (scale 0.67-1.5, rotation
     // +-15 deg, shift +-10 %, ACE's ranges) with colour jitter of +-20 %. No head phase: at equal time it
     // lost 11 points on redkitchen-dev and did not gain on the room (items 42-44); --buffer-views 6000 turns
     // it on for the last head_minutes (4) of the budget.
     o.preset = "cpu";
-    o.architecture = kLocal;
-    o.width = 1.0;
-    o.batch_norm = true;
-    o.input_width = 256;
-    o.input_height = 192;
+    o.model.architecture = kLocal;
+    o.model.width = 1.0;
+    o.model.batch_norm = true;
+    o.model.input_width = 256;
+    o.model.input_height = 192;
     o.learning_rate = 5e-3;
     o.schedule = "cosine";
     o.warmup_steps = 100;
@@ -196,12 +197,10 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
 void TrainOptions::check() const {
   fields_check(train_option_fields(), *this);  // each field's range or choices
   augmentation.check();
-  check_that(int64_t{input_width} * input_height <= kMaxInputPixels, "input_width x input_height",
-             "must be at most " + std::to_string(kMaxInputPixels) + " pixels (2048x1536)");
-  const int stride = output_stride_of(architecture);
-  check_that(
-      input_width % stride == 0 && input_height % stride == 0, "input_width x input_height",
-      "must be multiples of " + std::to_string(stride) + " for the " + architecture + " network (its output stride)");
+  model.check();  // the network's own rules: the input a multiple of its stride, at most kMaxInputPixels
+  const int stride = model.output_stride();
+  const std::string& architecture = model.architecture;
+  const int input_width = model.input_width, input_height = model.input_height, levels = model.levels;
   if (crop_width > 0 || crop_height > 0) {
     check_that(crop_width > 0 && crop_height > 0, "crop_width x crop_height", "must be both 0 or both positive");
     check_that(architecture == kLocal, "crop_width", "crops need the local network (architecture local)");
@@ -224,7 +223,7 @@ void TrainOptions::check() const {
                            : "must be above 0 for a head phase (buffer_views > 0)");
   }
   check_that(replicas <= batch_size, "replicas", "must not exceed batch_size (each replica needs a share)");
-  if (batch_norm && architecture != kLocal) {
+  if (model.batch_norm && architecture != kLocal) {
     // BatchNorm in training needs more than one value per channel in every layer; the deepest layers are
     // the input's size over 2^levels, rounded up (1x1 at 64x48 with the paper's 7 levels, 2x2 with 5).
     const int64_t f = int64_t{1} << levels;

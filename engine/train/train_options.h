@@ -9,20 +9,16 @@
 #include "augment/augment.h"
 #include "core/json_io.h"
 #include "core/option_fields.h"
+#include "net/model_config.h"
 
 namespace scr {
 
 struct TrainOptions {
   std::string preset = "cpu";  // the preset these values started from ("paper" | "cpu" | "cpu-table1")
-  // Network (engine/net): the paper's Table 1 times `width`, run at input_width x input_height, or the local
-  // network of output stride 8 (net/model_config.h).
-  std::string architecture = "table1";  // "table1" (paper) | "local"
-  double width = 1.0;                   // channel multiplier; paper 1
-  bool batch_norm = false;              // BatchNorm after each layer; not in the paper (false)
-  int levels = 7;                       // encoder-decoder levels, 1-7; paper 7 (fewer: the deepest left out, for
-                                        // small inputs where they run at 1x1 pixels; net/coord_net.h)
-  int input_width = 640;                // paper 640x480
-  int input_height = 480;
+  // The network to train (net/model_config.h): its architecture, width, BatchNorm, levels and input size, with
+  // the paper's defaults (Table 1 at 640x480). Its keys are this struct's own in the config and model.json's
+  // "train" (model_config_fields(), lifted); its centre is not an option (the training frames' mean sets it).
+  ModelConfig model;
   // Adam.
   double learning_rate = 1e-4;  // initial learning rate; paper 1e-4
   double beta1 = 0.9;
@@ -122,9 +118,9 @@ struct TrainOptions {
   static constexpr int kHeadWarmupSteps = 200;
 };
 
-// Every field but "augmentation" (AugmentOptions has its own list): config key, scr train's flag, range,
-// help. to_json, merge_json, check(), scr train's flags, scr-studio's --train-set and the Studio's training
-// tab are made from it.
+// Every field but "augmentation" (AugmentOptions has its own list), the network's (model_config_fields())
+// among them: config key, scr train's flag, range, help. to_json, merge_json, check(), scr train's flags, scr-studio's
+// --train-set and the Studio's training tab are made from it.
 const std::vector<OptionField<TrainOptions>>& train_option_fields();
 
 // The options of the run whose checkpoint `model_dir` holds: its committed set's train_state.json

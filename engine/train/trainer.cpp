@@ -104,8 +104,8 @@ void TrainingSession::run(Job& job) {
 
   // Batching's input, the model and optimiser, the step, checkpoints, validation: train/training_parts.h.
   SceneOptions so = request_.scene;
-  so.width = o.input_width;
-  so.height = o.input_height;
+  so.width = o.model.input_width;
+  so.height = o.model.input_height;
   Scene scene = Scene::open(request_.scene_dir, so);
   message("ground truth: " + scene.ground_truth().label());
   const std::unique_ptr<FrameStore> store = load_training_frames(scene, o, should_stop, message);

@@ -151,25 +151,20 @@ RunStart start_run(const TrainRequest& request, const FrameStore& frames, const 
       fail(out.string(), "the init model folder is the output folder (train into another one)");
     start.model = Model::load(init, o.device);  // errors name the folder's files
     const ModelConfig& ic = start.model.config();
-    if (ic.architecture != o.architecture || ic.width != o.width || ic.batch_norm != o.batch_norm ||
-        ic.levels != o.levels)
+    const ModelConfig& m = o.model;
+    if (ic.architecture != m.architecture || ic.width != m.width || ic.batch_norm != m.batch_norm ||
+        ic.levels != m.levels)
       fail((init / "model.json").string(),
            "init_model has architecture " + ic.architecture + ", width " + std::to_string(ic.width) + ", batch_norm " +
                (ic.batch_norm ? "on" : "off") + ", levels " + std::to_string(ic.levels) +
-               "; the options say architecture " + o.architecture + ", width " + std::to_string(o.width) +
-               ", batch_norm " + (o.batch_norm ? "on" : "off") + ", levels " + std::to_string(o.levels));
-    start.model.impl()->config.input_width = o.input_width;  // the network is fully convolutional
-    start.model.impl()->config.input_height = o.input_height;
+               "; the options say architecture " + m.architecture + ", width " + std::to_string(m.width) +
+               ", batch_norm " + (m.batch_norm ? "on" : "off") + ", levels " + std::to_string(m.levels));
+    start.model.impl()->config.input_width = m.input_width;  // the network is fully convolutional
+    start.model.impl()->config.input_height = m.input_height;
     start.init_record = fs::absolute(init).string();
     message("starting from " + init.string() + " (its weights, BatchNorm statistics and scene centre)");
   } else {
-    ModelConfig mc;
-    mc.architecture = o.architecture;
-    mc.width = o.width;
-    mc.batch_norm = o.batch_norm;
-    mc.levels = o.levels;
-    mc.input_width = o.input_width;
-    mc.input_height = o.input_height;
+    ModelConfig mc = o.model;
     mc.centre = frames.mean_coordinate();
     start.model = Model::create(mc, o.device, o.seed);
   }

@@ -149,7 +149,7 @@ class BatchLoader {
   }
   const FrameStore& frames_;
   const TrainOptions o_;
-  const int stride_ = output_stride_of(o_.architecture);
+  const int stride_ = o_.model.output_stride();
   const Eigen::Vector3d centre_;
   const bool pinned_;
   std::mutex m_;

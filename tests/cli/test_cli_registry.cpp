@@ -27,11 +27,11 @@ std::string scr() { return "'" + (test::build_dir() / "bin" / "scr").string() + 
 std::string other_value(const OptionField<TrainOptions>& f, const TrainOptions& current) {
   switch (f.type) {
     case FieldType::kBool:
-      return current.*f.bool_field ? "0" : "1";
+      return f.get<bool>(current) ? "0" : "1";
     case FieldType::kText: {
       std::string choices = std::string(f.choices) + "|";
       for (size_t a = 0, b; (b = choices.find('|', a)) != std::string::npos; a = b + 1)
-        if (choices.substr(a, b - a) != current.*f.text_field) return choices.substr(a, b - a);
+        if (choices.substr(a, b - a) != f.get<std::string>(current)) return choices.substr(a, b - a);
       return "";
     }
     case FieldType::kInt:
@@ -40,7 +40,7 @@ std::string other_value(const OptionField<TrainOptions>& f, const TrainOptions& 
       return format_number(v + 1 <= f.hi ? v + 1 : v - 1);
     }
     case FieldType::kDouble: {
-      const double v = current.*f.double_field;
+      const double v = f.get<double>(current);
       return format_number(v < f.hi ? (v + f.hi) / 2 : (v + f.lo) / 2);
     }
   }

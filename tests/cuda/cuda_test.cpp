@@ -60,13 +60,13 @@ TrainRequest tiny_request(const fs::path& scene, const fs::path& out, const std:
   req.scene_dir = scene;
   req.out_dir = out;
   req.options = TrainOptions::preset_options("cpu-table1");
-  req.options.width = 0.25;
-  req.options.levels = 7;
+  req.options.model.width = 0.25;
+  req.options.model.levels = 7;
   req.options.warmup_steps = 10;
   req.options.loss_clamp_m = 0;
   req.options.replicas = 1;
-  req.options.input_width = 64;
-  req.options.input_height = 48;
+  req.options.model.input_width = 64;
+  req.options.model.input_height = 48;
   req.options.batch_size = 4;
   req.options.augment = false;
   req.options.max_steps = steps;
@@ -122,7 +122,7 @@ TEST(cuda, training_lowers_the_loss) {
   fs::path scene = test::small_synthetic_scene("room", 64, 48, 24, 6, 11);
   for (const char* precision : {"fp32", "bf16"}) {
     TrainRequest req = tiny_request(scene, dir.path() / precision, "cuda", 250);
-    req.options.batch_norm = true;
+    req.options.model.batch_norm = true;
     req.options.precision = precision;
     TrainingSession s(req);
     auto events = run_to_end(s);

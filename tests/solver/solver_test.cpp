@@ -71,11 +71,11 @@ TEST(solver, same_pose_for_any_thread_count) {
   SyntheticProblem p = make_synthetic_problem(o, 30);
   SolverOptions so;
   so.trace = true;
-  so.threads = 1;
+  so.ransac.threads = 1;
   SolverResult r1 = solve_pose(p.correspondences, kCamera, so, 77);
   ASSERT_TRUE(r1.success);
   for (int threads : {2, 4, 7}) {
-    so.threads = threads;
+    so.ransac.threads = threads;
     SolverResult r = solve_pose(p.correspondences, kCamera, so, 77);
     ASSERT_TRUE(r.success);
     EXPECT_TRUE(r.cam_from_world.rotation == r1.cam_from_world.rotation) << threads << " threads";
@@ -90,7 +90,7 @@ TEST(solver, same_pose_for_any_thread_count) {
     }
   }
   // A different seed gives a different (but still good) run.
-  so.threads = 1;
+  so.ransac.threads = 1;
   SolverResult other = solve_pose(p.correspondences, kCamera, so, 78);
   ASSERT_TRUE(other.success);
   EXPECT_NE(other.trace.hypotheses[0].sample, r1.trace.hypotheses[0].sample);
@@ -121,7 +121,7 @@ TEST(solver, degenerate_inputs_fail_cleanly) {
   for (auto& c : coincident) c.p_world = Eigen::Vector3d(1, 2, 3);
   r = solve_pose(coincident, kCamera, so, 1);
   EXPECT_EQ(r.status, SolverStatus::kNoValidHypothesis);
-  EXPECT_LE(r.draws, so.hypotheses * so.max_draws_per_hypothesis);
+  EXPECT_LE(r.draws, so.ransac.hypotheses * so.ransac.max_draws_per_hypothesis);
   // All scene points on one line.
   std::vector<Correspondence> collinear = p.correspondences;
   for (size_t i = 0; i < collinear.size(); ++i) collinear[i].p_world = Eigen::Vector3d(0.001 * i, 0.002 * i, 3.0);
@@ -146,7 +146,7 @@ TEST(solver, degenerate_inputs_fail_cleanly) {
   EXPECT_LT(pose_error(r.world_from_cam, p.world_from_cam).translation_m, 0.01);
   // Invalid options throw, naming the field.
   SolverOptions wrong;
-  wrong.hypotheses = 0;
+  wrong.ransac.hypotheses = 0;
   try {
     solve_pose(p.correspondences, kCamera, wrong, 1);
     FAIL() << "expected scr::Error";
@@ -174,7 +174,7 @@ TEST(solver, trace_agrees_with_result) {
     for (int i : h.sample) EXPECT_TRUE(i >= 0 && i < 1600);  // the last draw, valid or not
     if (!h.valid) {
       EXPECT_EQ(h.score, 0);
-      EXPECT_EQ(h.draws, so.max_draws_per_hypothesis);
+      EXPECT_EQ(h.draws, so.ransac.max_draws_per_hypothesis);
       continue;
     }
     ++valid;
@@ -191,7 +191,7 @@ TEST(solver, trace_agrees_with_result) {
   PnpProblem problem(p.correspondences, kCamera);
   std::vector<int> buf(problem.size());
   auto inliers_of = [&](const Rigid3& pose) {
-    int n = problem.collect_inliers(pose, so.inlier_threshold_px, buf.data());
+    int n = problem.collect_inliers(pose, so.ransac.inlier_threshold_px, buf.data());
     std::vector<int> out;
     for (int j = 0; j < n; ++j) out.push_back(problem.source_index(buf[j]));
     return out;
@@ -243,37 +243,53 @@ TEST(solver, refinement_respects_q) {
 
 namespace scr {
 
-// The registry of SolverOptions (solver_fields): every field reads back the struct's default, takes a value in
-// its range by key, flag and symbol, and refuses one outside it (or a fraction for an integer) naming the name
-// it was given; check() uses the same ranges.
+// The registry of SolverOptions (solver_fields), RansacOptions' and RefineOptions' fields lifted into it: every
+// field reads back the struct's default, takes a value in its range by key, flag and symbol, and refuses one
+// outside it (or a fraction for an integer) naming the name it was given; check() uses the same ranges.
 TEST(solver, options_registry_reads_back_defaults_and_names_bad_values) {
+  using F = OptionField<SolverOptions>;
   const SolverOptions d;
-  ASSERT_GE(solver_fields().size(), 6u);
-  EXPECT_DOUBLE_EQ(find_solver_field("K")->get(d), 256);
-  EXPECT_DOUBLE_EQ(find_solver_field("tau")->get(d), 10);
-  EXPECT_EQ(find_solver_field("inlier_threshold_px"), find_solver_field("tau"));
-  EXPECT_EQ(find_solver_field("refinement-inliers"), find_solver_field("P"));
-  EXPECT_EQ(find_solver_field("nope"), nullptr);
-  for (const SolverField& f : solver_fields()) {
-    SolverOptions o;
-    f.set(o, f.lo, f.key);
-    EXPECT_DOUBLE_EQ(f.get(o), f.lo) << f.key;
-    EXPECT_NO_THROW(o.check()) << f.key;
-    f.set(o, f.hi, f.key);
-    EXPECT_DOUBLE_EQ(f.get(o), f.hi) << f.key;
-    const std::string err = test::error_of([&] { f.set(o, f.hi + 1, std::string("--") + f.flag); });
+  const std::vector<F>& fields = solver_fields();
+  ASSERT_GE(fields.size(), 11u);
+  EXPECT_DOUBLE_EQ(find_field(fields, "K")->number(d), 256);
+  EXPECT_DOUBLE_EQ(find_field(fields, "tau")->number(d), 10);
+  EXPECT_EQ(find_field(fields, "inlier_threshold_px"), find_field(fields, "tau"));
+  EXPECT_EQ(find_field(fields, "refinement-inliers"), find_field(fields, "P"));
+  EXPECT_EQ(find_field(fields, "nope"), nullptr);
+  // The nested structs' members, through the one table.
+  SolverOptions o;
+  find_field(fields, "K")->set_text(o, "64", "K");
+  find_field(fields, "max-draws")->set_text(o, "3", "max-draws");
+  find_field(fields, "refine_max_iterations")->set_text(o, "7", "refine_max_iterations");
+  find_field(fields, "refine-damping")->set_text(o, "0.5", "refine-damping");
+  EXPECT_EQ(o.ransac.hypotheses, 64);
+  EXPECT_EQ(o.ransac.max_draws_per_hypothesis, 3);
+  EXPECT_EQ(o.refine.max_iterations, 7);
+  EXPECT_EQ(o.refine.initial_damping, 0.5);
+  EXPECT_EQ(fields_to_json(fields, o).at("refine_max_iterations"), 7);
+  for (const F& f : fields) {
+    SCOPED_TRACE(f.key);
+    ASSERT_TRUE(f.is_number());
+    const bool integer = f.type == FieldType::kInt;
+    SolverOptions s;
+    f.set_number(s, f.lo, f.key);
+    EXPECT_DOUBLE_EQ(f.number(s), f.lo);
+    EXPECT_NO_THROW(s.check());
+    f.set_number(s, f.hi, f.key);
+    EXPECT_DOUBLE_EQ(f.number(s), f.hi);
+    const std::string err = test::error_of([&] { f.set_number(s, f.hi * 2 + 1, std::string("--") + f.flag); });
     EXPECT_NE(err.find(std::string("--") + f.flag), std::string::npos) << err;
-    EXPECT_NE(err.find("outside"), std::string::npos) << err;
-    if (f.integer) {
-      EXPECT_NE(test::error_of([&] { f.set(o, f.lo + 0.5, f.key); }).find("integer"), std::string::npos);
+    EXPECT_NE(err.find("out of range"), std::string::npos) << err;
+    if (integer) {
+      EXPECT_NE(test::error_of([&] { f.set_text(s, "3.5", f.key); }).find("integer"), std::string::npos);
     }
-    // check() refuses the same value set behind the registry's back.
+    // check() refuses the same value set behind the registry's back, naming the key.
     SolverOptions bad;
-    if (f.integer)
-      bad.*f.int_field = static_cast<int>(f.hi) + 1;
+    if (integer)
+      f.get<int>(bad) = static_cast<int>(f.hi) + 1;
     else
-      bad.*f.double_field = f.hi * 2;
-    EXPECT_NE(test::error_of([&] { bad.check(); }).find(f.key), std::string::npos) << f.key;
+      f.get<double>(bad) = f.hi * 2 + 1;
+    EXPECT_NE(test::error_of([&] { bad.check(); }).find(f.key), std::string::npos);
   }
 }
 

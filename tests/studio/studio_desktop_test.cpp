@@ -13,13 +13,13 @@
 #include "core/json_io.h"
 #include "data/image_io.h"
 #include "data/scene.h"
-#include "folder_listing.h"
-#include "folder_picker.h"  // the marks' colours
 #include "net/model.h"
-#include "plot_view.h"
-#include "recent_scenes.h"
+#include "panels/folder_picker.h"  // the marks' colours
 #include "studio_test_util.h"
-#include "tile_grid.h"
+#include "vis/folder_listing.h"
+#include "vis/plot_view.h"
+#include "vis/recent_scenes.h"
+#include "vis/tile_grid.h"
 
 namespace scr {
 namespace {

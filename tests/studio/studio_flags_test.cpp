@@ -83,7 +83,8 @@ TEST(studio, every_flag_reads_back_into_its_options) {
     ASSERT_TRUE(absent.contains(f.name)) << "--print-options lacks " << f.name;
     // Absent: the default --help states (none stated: nothing set).
     if (f.name == "solver") {  // the shared options of the solver's tools: SolverOptions' defaults
-      for (const SolverField& sf : solver_fields()) EXPECT_EQ(absent[f.name].at(sf.key), sf.get(SolverOptions{}));
+      for (const OptionField<SolverOptions>& sf : solver_fields())
+        EXPECT_EQ(absent[f.name].at(sf.key), sf.json(SolverOptions{})) << sf.key;
       EXPECT_EQ(absent[f.name].at("seed"), 1);
     } else if (!f.default_text.empty())
       EXPECT_EQ(as_text(absent[f.name]), f.default_text);

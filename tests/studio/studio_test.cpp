@@ -16,16 +16,16 @@
 #include "data/image_io.h"
 #include "data/scene.h"
 #include "eval/plots.h"
-#include "image_vis.h"
-#include "latest_worker.h"
-#include "line_set.h"
 #include "net/model.h"
-#include "orbit_camera.h"
-#include "recent_scenes.h"
 #include "reloc/relocalizer.h"
-#include "scene_geometry.h"
 #include "studio_test_util.h"
 #include "train/metrics_log.h"
+#include "vis/image_vis.h"
+#include "vis/line_set.h"
+#include "vis/orbit_camera.h"
+#include "vis/recent_scenes.h"
+#include "vis/scene_geometry.h"
+#include "work/latest_worker.h"
 
 namespace scr {
 namespace {
@@ -36,7 +36,7 @@ using studio_test::have_xvfb;
 using studio_test::not_blank;
 using studio_test::run_studio;
 
-const cv::Vec3b kStatusRed(255, 140, 102);  // ui/status_bar.cpp's message colour (1.0, 0.55, 0.4)
+const cv::Vec3b kStatusRed(255, 140, 102);  // ui/panels/status_bar.cpp's message colour (1.0, 0.55, 0.4)
 
 fs::path scene() { return test::small_synthetic_scene("room", 160, 120, 4, 2); }
 
@@ -130,7 +130,7 @@ TEST(studio, training_curves_appear_and_the_model_predicts) {
       << read_file_text(tmp.path() / "log.txt");
   cv::Mat img = read_color_image(shot);
   EXPECT_TRUE(not_blank(img));
-  // The curves in their colours (ui/training_panel.cpp): loss, learning rate, validation error.
+  // The curves in their colours (ui/panels/training_panel.cpp): loss, learning rate, validation error.
   EXPECT_GT(count_color(img, {90, 180, 255}, 0), 100) << "no loss curve";
   EXPECT_GT(count_color(img, {250, 190, 60}, 0), 100) << "no learning-rate curve";
   EXPECT_GT(count_color(img, {255, 110, 90}, 0), 20) << "no validation-error curve";

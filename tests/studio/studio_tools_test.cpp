@@ -15,7 +15,6 @@
 #include <thread>
 
 #include "augment/augment.h"
-#include "augment_lab.h"
 #include "common/test_support.h"
 #include "core/json_io.h"
 #include "core/rng.h"
@@ -23,16 +22,17 @@
 #include "data/scene.h"
 #include "eval/oracle.h"
 #include "eval/plots.h"
-#include "image_vis.h"
-#include "inspector_table.h"
-#include "live_session.h"
-#include "ransac_trace.h"
 #include "reloc/relocalizer.h"
-#include "scene_geometry.h"
 #include "studio_test_util.h"
-#include "tool_jobs.h"
 #include "train/train_options.h"
 #include "train/training_session.h"
+#include "vis/augment_lab.h"
+#include "vis/image_vis.h"
+#include "vis/inspector_table.h"
+#include "vis/ransac_trace.h"
+#include "vis/scene_geometry.h"
+#include "work/live_session.h"
+#include "work/tool_jobs.h"
 
 namespace scr {
 namespace {
@@ -197,7 +197,7 @@ TEST(studio, ransac_player_marks_the_sampled_points_inliers_and_outliers) {
   OracleOptions o;
   o.noise_px = 1;
   o.outlier_ratio = 0.3;
-  o.solver.hypotheses = 64;
+  o.solver.ransac.hypotheses = 64;
   const Frame f = s.load(id);
   const PinholeCamera cam = s.full_camera(id);
   SolverOptions so = o.solver;
@@ -251,10 +251,10 @@ TEST(studio, ransac_player_marks_the_sampled_points_inliers_and_outliers) {
     const double err = p.z() > 0 ? (cam.project(p) - corr[i].pixel).norm() : 1e9;
     const cv::Point c = screen(corr[i].pixel);
     const cv::Vec3b shown = shot.image.at<cv::Vec3b>(c.y, c.x);
-    if (err < 0.8 * o.solver.inlier_threshold_px) {
+    if (err < 0.8 * o.solver.ransac.inlier_threshold_px) {
       ++checked_in;
       green_in += shown == green;
-    } else if (err > 1.5 * o.solver.inlier_threshold_px) {
+    } else if (err > 1.5 * o.solver.ransac.inlier_threshold_px) {
       ++checked_out;
       red_out += shown == red;
     }
@@ -424,8 +424,8 @@ TEST(studio, solver_settings_parse_and_check) {
   ui::set_solver_option(o, seed, "P=40");
   ui::set_solver_option(o, seed, "Q=20");
   ui::set_solver_option(o, seed, "seed=9");
-  EXPECT_EQ(o.hypotheses, 64);
-  EXPECT_DOUBLE_EQ(o.inlier_threshold_px, 5.5);
+  EXPECT_EQ(o.ransac.hypotheses, 64);
+  EXPECT_DOUBLE_EQ(o.ransac.inlier_threshold_px, 5.5);
   EXPECT_EQ(o.refinement_steps, 3);
   EXPECT_EQ(o.refinement_max_inliers, 40);
   EXPECT_EQ(o.refinement_min_inliers, 20);
@@ -433,12 +433,12 @@ TEST(studio, solver_settings_parse_and_check) {
   EXPECT_NE(test::error_of([&] { ui::set_solver_option(o, seed, "hypotheses=0"); }).find("hypotheses"),
             std::string::npos);
   ui::set_solver_option(o, seed, "threads=2");  // every field of the registry, as scr's --threads
-  EXPECT_EQ(o.threads, 2);
+  EXPECT_EQ(o.ransac.threads, 2);
   const std::string unknown = test::error_of([&] { ui::set_solver_option(o, seed, "nope=2"); });
   EXPECT_NE(unknown.find("nope"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("inlier_threshold_px (tau)"), std::string::npos) << unknown;  // the registry's list
   EXPECT_FALSE(test::error_of([&] { ui::set_solver_option(o, seed, "K=1.5"); }).empty());
-  EXPECT_EQ(o.hypotheses, 64);  // a rejected value changes nothing
+  EXPECT_EQ(o.ransac.hypotheses, 64);  // a rejected value changes nothing
 }
 
 TEST(studio, worst_first_puts_failures_then_the_furthest_outside_the_box) {
@@ -479,7 +479,7 @@ TEST(studio, trace_marks_are_the_solvers_inliers) {
   const Frame f = s.load(id);
   run.world_from_cam_gt = f.world_from_cam;
   SolverOptions so;
-  so.hypotheses = 32;
+  so.ransac.hypotheses = 32;
   so.trace = true;
   ui::take_frame_run(run, run_frame(frame_input(f, run.image_camera), source, {}, so, GridOptions{}, 5), so);
   ASSERT_TRUE(run.result.success);
@@ -691,8 +691,8 @@ void expect_one_pose_from_every_caller(const TrainOptions& options) {
 
 TEST(studio, a_frame_gets_one_pose_from_every_caller) {
   TrainOptions o = TrainOptions::preset_options("cpu-table1");
-  o.width = 0.25;
-  o.levels = 5;
+  o.model.width = 0.25;
+  o.model.levels = 5;
   o.replicas = 1;
   o.batch_size = 4;
   o.augment = false;
@@ -709,9 +709,9 @@ TEST(studio, a_frame_gets_one_pose_from_every_caller_with_the_local_network) {
   TrainOptions o = TrainOptions::preset_options("cpu");
   o.minutes = 0;
   o.buffer_views = 0;  // phase 1 alone: the head phase changes the weights, not the pipeline
-  o.width = 0.5;
-  o.input_width = 160;
-  o.input_height = 120;
+  o.model.width = 0.5;
+  o.model.input_width = 160;
+  o.model.input_height = 120;
   o.batch_size = 4;
   o.augment = false;
   o.max_steps = 150;

@@ -15,11 +15,11 @@ namespace {
 
 TrainOptions small_options() {
   TrainOptions o = TrainOptions::preset_options("cpu-table1");
-  o.width = 0.25;
-  o.levels = 5;
+  o.model.width = 0.25;
+  o.model.levels = 5;
   o.replicas = 1;
-  o.input_width = 64;
-  o.input_height = 48;
+  o.model.input_width = 64;
+  o.model.input_height = 48;
   o.batch_size = 4;
   o.device = "cpu";
   return o;
@@ -27,8 +27,8 @@ TrainOptions small_options() {
 
 std::unique_ptr<FrameStore> frames_of(const fs::path& scene_dir, const TrainOptions& o) {
   SceneOptions so;
-  so.width = o.input_width;
-  so.height = o.input_height;
+  so.width = o.model.input_width;
+  so.height = o.model.input_height;
   Scene scene = Scene::open(scene_dir, so);
   std::vector<std::string> said;
   auto frames = training::load_training_frames(
@@ -76,7 +76,7 @@ TEST(train_parts, batches_are_the_same_whatever_the_loader_threads) {
 TEST(train_parts, crops_are_windows_of_the_views_a_whole_view_batch_holds) {
   const fs::path dir = test::small_synthetic_scene("room", 64, 48, 6, 2, 31);
   TrainOptions whole = small_options();
-  whole.architecture = "local";  // output stride 8: 8 x 6 outputs of a 64x48 view
+  whole.model.architecture = "local";  // output stride 8: 8 x 6 outputs of a 64x48 view
   whole.batch_size = 2;
   whole.workers = 1;
   TrainOptions cropped = whole;
@@ -126,7 +126,7 @@ TEST(train_parts, crops_are_windows_of_the_views_a_whole_view_batch_holds) {
   bad.batch_size = 5;
   EXPECT_NE(test::error_of([&] { bad.check(); }).find("multiple of crops_per_view"), std::string::npos);
   bad = cropped;
-  bad.architecture = "table1";
+  bad.model.architecture = "table1";
   EXPECT_NE(test::error_of([&] { bad.check(); }).find("local network"), std::string::npos);
 }
 
@@ -137,8 +137,8 @@ TEST(train_parts, batches_are_the_same_whatever_the_frames_memory_budget) {
   test::TempDir tmp;
   TrainOptions o = small_options();
   SceneOptions so;
-  so.width = o.input_width;
-  so.height = o.input_height;
+  so.width = o.model.input_width;
+  so.height = o.model.input_height;
   so.cache_dir = tmp.path() / "cache";
   const Scene scene = Scene::open(dir, so);
   const FrameStore all(scene, scene.frames(Split::kTrain), int64_t{1} << 30);
@@ -231,7 +231,7 @@ TEST(train_parts, a_checkpoint_is_what_start_run_resumes) {
   EXPECT_NE(width.find("adam.pt: the optimiser state of tensor '"), std::string::npos) << width;
   EXPECT_NE(width.find("another network"), std::string::npos) << width;
   // A mismatched architecture is refused, naming the file.
-  req.options.width = 0.5;
+  req.options.model.width = 0.5;
   EXPECT_NE(test::error_of([&] { training::start_run(req, frames, quiet); }).find("train_state.json"),
             std::string::npos);
 }

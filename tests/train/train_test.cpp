@@ -41,17 +41,17 @@ std::vector<TrainEvent> run_session(TrainingSession& s) {
 
 TrainOptions tiny_options() {
   TrainOptions o = TrainOptions::preset_options("cpu-table1");  // Table 1's network, a fixed number of steps
-  o.width = 0.25;                                               // small and on one thread: the tests' runs take seconds
+  o.model.width = 0.25;                                         // small and on one thread: the tests' runs take seconds
   // Table 1's 7 levels, as the tests' thresholds were set with (the preset's 4 at width 0.25 fit the tiny
   // scene more slowly: 150 steps take the loss from 2.62 to 1.65 m, not below 60 %). The precision test
   // below trains the preset's levels.
-  o.levels = 7;
+  o.model.levels = 7;
   // A short warm-up (the preset's 100 steps would be most of a short run).
   o.warmup_steps = 10;
   o.loss_clamp_m = 0;  // eq. 1: the losses compared below are eq. 1 either way
   o.replicas = 1;
-  o.input_width = 64;
-  o.input_height = 48;
+  o.model.input_width = 64;
+  o.model.input_height = 48;
   o.batch_size = 4;
   o.max_steps = 40;
   o.log_every = 5;
@@ -98,7 +98,7 @@ TrainRequest tiny_fit_request(const fs::path& scene, const fs::path& out_dir) {
   req.options = tiny_options();
   req.options.max_steps = 250;
   req.options.augment = false;
-  req.options.batch_norm = true;
+  req.options.model.batch_norm = true;
   req.out_dir = out_dir;
   return req;
 }
@@ -163,8 +163,8 @@ TEST(train, presets_and_options_check) {
   EXPECT_EQ(paper.batch_size, 16);
   EXPECT_DOUBLE_EQ(paper.learning_rate, 1e-4);
   EXPECT_DOUBLE_EQ(paper.epochs, 800);
-  EXPECT_DOUBLE_EQ(paper.width, 1.0);
-  EXPECT_EQ(paper.levels, 7);                 // exactly Table 1
+  EXPECT_DOUBLE_EQ(paper.model.width, 1.0);
+  EXPECT_EQ(paper.model.levels, 7);           // exactly Table 1
   EXPECT_DOUBLE_EQ(paper.loss_clamp_m, 0.0);  // eq. 1
   EXPECT_DOUBLE_EQ(paper.augmentation.p_3d, 0.5);
   // The paper's schedule: halved every 200 epochs.
@@ -302,7 +302,7 @@ TEST(train, tiny_run_lowers_the_loss_and_beats_the_centre) {
     for (const Correspondence& c : grid_correspondences(e.predicted, e.coords_camera, full, eo.grid)) {
       if (!is_usable(c)) continue;
       const Eigen::Vector3d p = cam_from_world.rotation * c.p_world + cam_from_world.translation;
-      if (p.z() > 0 && (full.project(p) - c.pixel).norm() < eo.solver.inlier_threshold_px) ++count;
+      if (p.z() > 0 && (full.project(p) - c.pixel).norm() < eo.solver.ransac.inlier_threshold_px) ++count;
     }
     EXPECT_NEAR(e.truth_inliers, count, 2) << e.pose.frame;  // float scoring vs double at the threshold
     if (count > 0) ++with_inliers;
@@ -372,8 +372,8 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
     TrainRequest req;
     req.scene_dir = scene;
     req.options = tiny_options();
-    req.options.batch_norm = false;
-    req.options.width = 0.25;
+    req.options.model.batch_norm = false;
+    req.options.model.width = 0.25;
     req.options.batch_size = 6;
     req.options.max_steps = steps;
     req.options.warmup_steps = 0;
@@ -457,8 +457,8 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
   bad.replicas = bad.batch_size + 1;
   EXPECT_THROW(bad.check(), Error);
   TrainOptions one_each = tiny_options();
-  one_each.levels = 7;  // the deepest layers 1x1
-  one_each.batch_norm = true;
+  one_each.model.levels = 7;  // the deepest layers 1x1
+  one_each.model.batch_norm = true;
   one_each.batch_size = 2;
   one_each.replicas = 2;
   try {
@@ -470,7 +470,7 @@ TEST(train, replicas_take_the_same_steps_as_one_network) {
   one_each.replicas = 1;
   EXPECT_NO_THROW(one_each.check());
   one_each.replicas = 2;
-  one_each.levels = 4;  // the deepest layers 4x3: one image a share is enough
+  one_each.model.levels = 4;  // the deepest layers 4x3: one image a share is enough
   EXPECT_NO_THROW(one_each.check());
   one_each.precision = "fp16";
   EXPECT_THROW(one_each.check(), Error);
@@ -501,7 +501,7 @@ TEST(train, corrupt_or_mismatched_checkpoint_is_a_clear_error) {
   TrainRequest other = req;
   other.resume = true;
   other.options.max_steps = 10;
-  other.options.width = req.options.width == 0.5 ? 0.25 : 0.5;
+  other.options.model.width = req.options.model.width == 0.5 ? 0.25 : 0.5;
   {
     TrainingSession s(other);
     auto ev = run_session(s);
@@ -681,7 +681,7 @@ TEST(train, an_optimiser_state_of_another_width_is_refused_before_training) {
   const TrainRequest a = finished_five_step_run(dir.path() / "a");
   TrainRequest b = a;
   b.out_dir = dir.path() / "b";
-  b.options.width = 0.5;
+  b.options.model.width = 0.5;
   ASSERT_EQ(failure_of(b), "");
   const std::string wider = bytes_of(committed_set(b.out_dir) / "checkpoint.pt");
   write_file_atomic(committed_set(a.out_dir) / "checkpoint.pt", wider);
@@ -804,7 +804,7 @@ TEST(train, init_model_starts_from_its_weights_at_another_input_size) {
   TrainRequest first;
   first.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
   first.options = tiny_options();
-  first.options.batch_norm = false;
+  first.options.model.batch_norm = false;
   first.options.max_steps = 5;
   first.out_dir = dir.path() / "first";
   {
@@ -815,9 +815,9 @@ TEST(train, init_model_starts_from_its_weights_at_another_input_size) {
   TrainRequest second;
   second.scene_dir = test::small_synthetic_scene("room", 96, 72, 8, 4, 13);
   second.options = tiny_options();
-  second.options.batch_norm = false;
-  second.options.input_width = 96;
-  second.options.input_height = 72;
+  second.options.model.batch_norm = false;
+  second.options.model.input_width = 96;
+  second.options.model.input_height = 72;
   second.options.max_steps = 3;
   second.options.learning_rate = 1e-8;
   second.init_model = first.out_dir;
@@ -865,7 +865,7 @@ TEST(train, init_model_starts_from_its_weights_at_another_input_size) {
   EXPECT_GT(other, 1e-2);
   // Another width than the init model's is a clear error naming its model.json; so is training into it.
   TrainRequest wider = second;
-  wider.options.width = 0.5;
+  wider.options.model.width = 0.5;
   wider.out_dir = dir.path() / "wider";
   {
     TrainingSession s(wider);
@@ -950,12 +950,12 @@ TEST(train, local_network_tiny_run_lowers_the_loss_and_resumes_bit_equal) {
   TrainRequest req;
   req.scene_dir = test::small_synthetic_scene("room", 64, 48, 8, 4, 12);
   req.options = TrainOptions::preset_options("cpu");
-  ASSERT_EQ(req.options.architecture, "local");
+  ASSERT_EQ(req.options.model.architecture, "local");
   req.options.minutes = 0;  // steps, so that the two runs are the same run
   req.options.max_steps = 100;
-  req.options.width = 0.25;
-  req.options.input_width = 64;
-  req.options.input_height = 48;
+  req.options.model.width = 0.25;
+  req.options.model.input_width = 64;
+  req.options.model.input_height = 48;
   req.options.batch_size = 4;
   req.options.torch_threads = 1;
   req.options.workers = 1;
@@ -1098,7 +1098,7 @@ TEST(train, checkpoint_resumes_across_precisions) {
   req.scene_dir = scene;
   req.options = tiny_options();
   req.options.augment = false;
-  req.options.levels = TrainOptions::preset_options("cpu-table1").levels;
+  req.options.model.levels = TrainOptions::preset_options("cpu-table1").model.levels;
   req.out_dir = dir.path() / "model";
   double first_loss = 0, last_loss = 0;
   for (auto [precision, steps] : std::vector<std::pair<std::string, int>>{{"bf16", 40}, {"fp32", 80}, {"bf16", 120}}) {

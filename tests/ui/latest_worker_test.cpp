@@ -1,4 +1,4 @@
-// The Studio's background-work classes (ui/latest_worker.h): the newest request wins, results are handed
+// The Studio's background-work classes (ui/work/latest_worker.h): the newest request wins, results are handed
 // over as snapshots. Header-only and GUI-free, so these also run under ThreadSanitizer (scripts/tsan.sh).
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <thread>
 #include <vector>
 
-#include "latest_worker.h"
+#include "work/latest_worker.h"
 
 namespace scr {
 

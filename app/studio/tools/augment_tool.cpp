@@ -1,14 +1,14 @@
-// The augmentation lab: samples of the shown frame under the lab's ranges (ui/augment_lab.h computes them on
+// The augmentation lab: samples of the shown frame under the lab's ranges (ui/vis/augment_lab.h computes them on
 // a worker), "Use for training" and "Save" of those ranges.
 #include <imgui.h>
 
-#include "augment_lab.h"
-#include "augment_panel.h"
 #include "core/error.h"
 #include "data/coordinate_cache.h"
-#include "image_vis.h"
-#include "latest_worker.h"
+#include "panels/augment_panel.h"
 #include "studio_tool.h"
+#include "vis/augment_lab.h"
+#include "vis/image_vis.h"
+#include "work/latest_worker.h"
 
 namespace scr::studio {
 namespace {

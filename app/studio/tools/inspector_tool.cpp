@@ -1,16 +1,16 @@
 // The failure inspector: the test split evaluated on a worker (the engine's evaluate_model, through
-// ui/tool_jobs.h), a table sortable worst first whose rows open their frame, Figures 3 and 4, their export.
+// ui/work/tool_jobs.h), a table sortable worst first whose rows open their frame, Figures 3 and 4, their export.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
 #include "core/error.h"
 #include "data/coordinate_cache.h"
-#include "inspector_panel.h"
-#include "inspector_table.h"
-#include "latest_worker.h"
+#include "panels/inspector_panel.h"
 #include "studio_tool.h"
-#include "tool_jobs.h"
+#include "vis/inspector_table.h"
+#include "work/latest_worker.h"
+#include "work/tool_jobs.h"
 
 namespace scr::studio {
 namespace {

@@ -1,4 +1,4 @@
-// Live localisation: a test sequence played through the engine's per-frame pipeline (ui/live_session.h), as
+// Live localisation: a test sequence played through the engine's per-frame pipeline (ui/work/live_session.h), as
 // fast as possible or at the camera's rate, with both trajectories drawn in 3D as they grow.
 #include <algorithm>
 #include <chrono>
@@ -6,9 +6,9 @@
 #include <cstdio>
 
 #include "core/error.h"
-#include "live_panel.h"
-#include "live_session.h"
+#include "panels/live_panel.h"
 #include "studio_tool.h"
+#include "work/live_session.h"
 
 namespace scr::studio {
 namespace {

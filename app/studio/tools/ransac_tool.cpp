@@ -1,13 +1,13 @@
-// The RANSAC player: the browsed frame's solve with its trace (ui/tool_jobs.h runs it on a worker through
+// The RANSAC player: the browsed frame's solve with its trace (ui/work/tool_jobs.h runs it on a worker through
 // the engine's per-frame pipeline), stepped through hypothesis by hypothesis, with their frustums in 3D.
 #include <algorithm>
 #include <cmath>
 
-#include "image_vis.h"
-#include "latest_worker.h"
-#include "ransac_panel.h"
+#include "panels/ransac_panel.h"
 #include "studio_tool.h"
-#include "tool_jobs.h"
+#include "vis/image_vis.h"
+#include "work/latest_worker.h"
+#include "work/tool_jobs.h"
 
 namespace scr::studio {
 namespace {
@@ -116,14 +116,7 @@ class RansacTool final : public StudioTool {
     r["source"] = run.source_label;
     r["seed"] = run.seed;
     r["error"] = run.error;
-    Json solver = Json::object();  // every field of solver_fields(), by its key
-    for (const SolverField& f : solver_fields()) {
-      if (f.integer)
-        solver[f.key] = static_cast<int>(f.get(run.solver));
-      else
-        solver[f.key] = f.get(run.solver);
-    }
-    r["solver"] = solver;
+    r["solver"] = fields_to_json(solver_fields(), run.solver);  // every field of solver_fields(), by its key
     r["step"] = state_.step;
     r["steps"] = run.error.empty() ? ui::player_step_count(run) : 0;
     if (run.error.empty()) {

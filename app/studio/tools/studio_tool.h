@@ -3,7 +3,7 @@
 // view, says when a screenshot run may take its picture, and writes its part of --state-json. It reads and
 // edits the shared StudioContext; what it needs of the app goes through StudioContext::host.
 //
-// Adding a tool: a value in ui::Tool with its entry in ui::tool_list() (ui/layout.cpp: name, tab, title), and
+// Adding a tool: a value in ui::Tool with its entry in ui::tool_list() (ui/panels/layout.cpp: name, tab, title), and
 // a new file here with its case in make_tool (tools/make_tool.cpp; the compiler asks for it).
 #pragma once
 
@@ -13,9 +13,9 @@
 #include <string>
 
 #include "core/json_io.h"
-#include "gl_texture.h"
-#include "line_set.h"
+#include "panels/gl_texture.h"
 #include "studio_context.h"
+#include "vis/line_set.h"
 
 namespace scr::studio {
 

@@ -8,11 +8,11 @@
 #include <memory>
 #include <string>
 
-#include "browse_jobs.h"
-#include "latest_worker.h"
+#include "panels/training_panel.h"
 #include "studio_tool.h"
 #include "train/training_session.h"
-#include "training_panel.h"
+#include "work/browse_jobs.h"
+#include "work/latest_worker.h"
 
 namespace scr::studio {
 
