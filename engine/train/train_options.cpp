@@ -146,18 +146,20 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
   }
   if (name == "cpu") {
     // 15 minutes on the machine it runs on (docs/training.md items 40-): the local network (output stride 8,
-    // a 60-pixel receptive field: a third of the 192-pixel-high input) at 256x192, BatchNorm, bf16 where the
-    // CPU has it, batch 16 on one network of two LibTorch threads, Adam 5e-3 with 100 warm-up
-    // steps and a cosine decay, eq. 1 soft-clamped at 0.5 m; 2D augmentation on every sample (scale 0.67-1.5, rotation
-    // +-15 deg, shift +-10 %, ACE's ranges) with colour jitter of +-20 %. No head phase: at equal time it
-    // lost 11 points on redkitchen-dev and did not gain on the room (items 42-44); --buffer-views 6000 turns
-    // it on for the last head_minutes (4) of the budget.
+    // a 60-pixel receptive field: 36 % of the 168-pixel-high input) at 224x168 (item 55: 0.77 times
+    // 256x192's pixels, about 1.3 times the steps in the budget; 84 and 72 % on redkitchen-dev with two
+    // seeds where 256x192 gave 76-79 %, 78 % on the room), BatchNorm, bf16 where the CPU has it, batch 16 on
+    // one network of two LibTorch threads, Adam 5e-3 with 100 warm-up steps and a cosine decay, eq. 1
+    // soft-clamped at 0.5 m; 2D augmentation on every sample (scale 0.67-1.5, rotation +-15 deg, shift
+    // +-10 %, ACE's ranges) with colour jitter of +-20 %. No head phase: at equal time it lost 11 points on
+    // redkitchen-dev and did not gain on the room (items 42-44); --buffer-views 6000 turns it on for the
+    // last head_minutes (4) of the budget.
     o.preset = "cpu";
     o.model.architecture = kLocal;
     o.model.width = 1.0;
     o.model.batch_norm = true;
-    o.model.input_width = 256;
-    o.model.input_height = 192;
+    o.model.input_width = 224;
+    o.model.input_height = 168;
     o.learning_rate = 5e-3;
     o.schedule = "cosine";
     o.warmup_steps = 100;
