@@ -248,7 +248,7 @@ const OptionField<S>* find_field(const std::vector<OptionField<S>>& fields, cons
   return nullptr;
 }
 
-// The fields of a struct N as fields of a struct S that holds an N in `outer` (TrainOptions::augmentation,
+// The fields of a struct N as fields of a struct S that holds an N in `outer` (TrainOptions::model,
 // SolverOptions::ransac): the same keys, flags, ranges and help, so the inner struct's list stays the one
 // place they are written.
 template <class S, class N>
