@@ -147,7 +147,7 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
   if (name == "cpu") {
     // 15 minutes on the machine it runs on (docs/training.md items 40-): the local network (output stride 8,
     // a 60-pixel receptive field: 36 % of the 168-pixel-high input) at 224x168 (item 55: 0.77 times
-    // 256x192's pixels, about 1.3 times the steps in the budget; 84 and 72 % on redkitchen-dev with two
+    // 256x192's pixels, about 1.3 times the steps in the budget; 84, 72 and 85 % on redkitchen-dev with three
     // seeds where 256x192 gave 76-79 %, 78 % on the room), BatchNorm, bf16 where the CPU has it, batch 16 on
     // one network of two LibTorch threads, Adam 5e-3 with 100 warm-up steps and a cosine decay, eq. 1
     // soft-clamped at 0.5 m; 2D augmentation on every sample (scale 0.67-1.5, rotation +-15 deg, shift
