@@ -2,9 +2,10 @@
 if(NOT SCR_WITH_TORCH)
   return()
 endif()
-# The app (composition, shared panels), then one file per tool (tools/, listed in tools/make_tool.cpp).
+# The app (composition, the browse view, the window and desktop), then one file per tool (tools/, listed in tools/make_tool.cpp).
 add_executable(
-  scr-studio main.cpp studio_flags.cpp studio_app.cpp studio_panels.cpp studio_desktop.cpp input_script.cpp bench.cpp
+  scr-studio main.cpp studio_flags.cpp studio_app.cpp browse_view.cpp studio_panels.cpp studio_desktop.cpp input_script.cpp
+  bench.cpp
   tools/make_tool.cpp tools/training_tool.cpp tools/augment_tool.cpp tools/ransac_tool.cpp tools/inspector_tool.cpp
   tools/live_tool.cpp)
 target_include_directories(scr-studio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

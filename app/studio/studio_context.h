@@ -10,6 +10,7 @@
 
 #include "panels/layout.h"
 #include "panels/scene_browser.h"
+#include "tools/tool_options.h"
 #include "train/train_options.h"
 #include "vis/image_vis.h"
 #include "vis/ransac_trace.h"
@@ -18,48 +19,29 @@
 namespace scr::studio {
 
 struct StudioOptions {
-  std::string scene_dir;                    // --scene
-  std::string model_dir;                    // --model
-  std::vector<fs::path> poses;              // --poses FILE (repeatable): the --scene's ground truth (SceneOptions)
-  std::string scene_config;                 // --scene-config FILE: the --scene's config, as scr's (SceneOptions)
-  std::string cache_dir;                    // --cache DIR: the scene-coordinate cache of every scene ("": default)
-  int width = 0, height = 0;                // --resolution WxH: every scene read at that size, as scr's (0: native)
-  ui::PanelChoice panel;                    // --panel: what the window shows (all | scene | images | 3d | a tool)
-  bool screenshot = false;                  // a screenshot or bench run: no ini file, wait for everything
-  bool train = false;                       // --train: start training at once
-  fs::path train_config;                    // --train-config F.json, merged into the cpu preset
-  int train_steps = 0;                      // --train-steps N (max_steps; 0: the preset's)
-  std::vector<std::string> train_settings;  // --train-set KEY=VALUE, in order, over the preset and --train-config
-  fs::path train_out;                       // --train-out DIR (default: <cache>/studio/<scene>-model)
-  bool train_force = false;                 // --train-force: the run may replace the model its folder holds
-  int64_t point_budget = 300000;            // --points N
-  fs::path export_ply;                      // --export-ply DIR: press the 3D view's "export PLY" once all is shown
-  std::string device = "auto";              // --device for models
-  fs::path recent_file;                     // default: $XDG_CONFIG_HOME/scr/recent.json
-  fs::path output_dir;                      // --output-dir: Ctrl+S screenshots, saved plots (default
-                                            // <cache>/studio/output)
-  // Start-up state of the tools (the screenshot tests set it; the user sets it in the panels).
+  std::string scene_dir;                // --scene
+  std::string model_dir;                // --model
+  std::vector<fs::path> poses;          // --poses FILE (repeatable): the --scene's ground truth (SceneOptions)
+  std::string scene_config;             // --scene-config FILE: the --scene's config, as scr's (SceneOptions)
+  std::string cache_dir;                // --cache DIR: the scene-coordinate cache of every scene ("": default)
+  int width = 0, height = 0;            // --resolution WxH: every scene read at that size, as scr's (0: native)
+  ui::PanelChoice panel;                // --panel: what the window shows (all | scene | images | 3d | a tool)
+  bool screenshot = false;              // a screenshot or bench run: no ini file, wait for everything
+  std::string device = "auto";          // --device for models
+  fs::path recent_file;                 // default: $XDG_CONFIG_HOME/scr/recent.json
+  fs::path output_dir;                  // --output-dir: Ctrl+S screenshots, saved plots (default <cache>/studio/output)
   ui::Tool tool = ui::Tool::kTraining;  // --tool: the Tools window's tab in the full layout (--panel TOOL implies it)
-  std::string frame;                    // --frame ID: browse this frame first
-  // --aug KEY=VALUE, in order: applied over the training tab's ranges (the cpu preset's, or --train-config's),
-  // which the augmentation lab starts from, so "Use for training" keeps what they do not change (the
-  // sliders' ticks mark the paper's values).
-  std::vector<std::string> aug_settings;
-  uint64_t aug_seed = 1;        // --aug-seed
-  int aug_count = 8;            // --aug-count
-  int aug_mode = 0;             // --aug-mode mix|2d|3d
-  bool aug_mask = false;        // --aug-mask
-  fs::path aug_save;            // --aug-save F: press "Save" with F once the lab is shown
-  bool aug_use = false;         // --aug-use: press "Use for training" at start
-  SolverOptions solver;         // --solver KEY=VALUE: every tool's solver options
+  // What every tool uses (the RANSAC player edits them; the inspector and live localisation use them).
+  SolverOptions solver;         // --solver KEY=VALUE
   uint64_t solver_seed = 1;     // --solver seed=N
   ui::CoordinateSource source;  // --oracle NOISE_PX[,OUTLIERS]: ground truth instead of the model
-  int ransac_step = 0;          // --ransac-step N
-  bool evaluate = false;        // --evaluate: evaluate the test split at once
-  int inspect_row = -1;         // --inspect-row N: sort worst first, open row N
-  fs::path export_figures;      // --export-figures DIR: write Figure 3/4 once evaluated
-  std::string live;             // --live fast|realtime: play the live localisation at once
-  std::string live_sequence;    // --live-sequence NAME (default the first test sequence)
+  // Each unit's start-up state (tools/tool_options.h).
+  BrowseOptions browse;
+  TrainingToolOptions training;
+  AugmentLabOptions augment;
+  RansacToolOptions ransac;
+  InspectorToolOptions inspector;
+  LiveToolOptions live;
 };
 
 // What a tool may ask of the app, which owns the browser, the frame loader and the 3D view.

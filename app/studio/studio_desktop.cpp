@@ -15,7 +15,7 @@
 namespace scr::studio {
 
 void StudioApp::attach(ui::AppShell& shell) {
-  shell_ = &shell;
+  desktop_.shell = &shell;
   shell.set_drop_handler([this](const std::vector<std::string>& paths) { handle_drop(paths); });
 }
 
@@ -32,13 +32,13 @@ fs::path StudioApp::free_output_path(const std::string& stem, const std::string&
 }
 
 void StudioApp::handle_drop(const std::vector<std::string>& paths) {
-  dropped_.insert(dropped_.end(), paths.begin(), paths.end());
+  desktop_.dropped.insert(desktop_.dropped.end(), paths.begin(), paths.end());
 }
 
 // In the order dropped: scenes open, models load, another folder opens the picker there.
 void StudioApp::take_drops() {
   std::vector<std::string> paths;
-  paths.swap(dropped_);
+  paths.swap(desktop_.dropped);
   for (const std::string& path : paths) {
     const ui::DroppedPath d = ui::resolve_dropped_path(path);
     if (!d.exists) {
@@ -66,11 +66,11 @@ fs::path StudioApp::picker_start(ui::FolderKind purpose) const {
 }
 
 void StudioApp::open_picker(ui::FolderKind purpose, const fs::path& start) {
-  ui::open_folder_picker(picker_, purpose, start);
+  ui::open_folder_picker(desktop_.picker, purpose, start);
 }
 
 void StudioApp::save_screenshot() {
-  if (!shell_) {
+  if (!desktop_.shell) {
     ctx_.notify("screenshot: no window", true);
     return;
   }
@@ -82,9 +82,9 @@ void StudioApp::save_screenshot() {
   const fs::path path = free_output_path(std::string("scr-studio-") + stamp, ".png");
   std::error_code ec;
   fs::create_directories(path.parent_path(), ec);
-  shell_->capture(path.string(), std::nullopt, [this, path](const std::string& error) {
+  desktop_.shell->capture(path.string(), std::nullopt, [this, path](const std::string& error) {
     if (!error.empty()) return ctx_.notify("screenshot: " + error, true);
-    saved_.push_back(path.string());
+    desktop_.saved.push_back(path.string());
     ctx_.notify("screenshot saved to " + path.string(), false);
   });
 }
@@ -98,50 +98,38 @@ void StudioApp::take_plot_saves() {
       const fs::path path = free_output_path(stem, ".csv");
       try {
         write_file_atomic(path, r.csv_text);
-        saved_.push_back(path.string());
+        desktop_.saved.push_back(path.string());
         ctx_.notify("plot '" + r.title + "': CSV saved to " + path.string(), false);
       } catch (const std::exception& e) {
         ctx_.notify("plot '" + r.title + "': " + e.what(), true);
       }
     }
     if (r.png) {
-      if (!shell_) {
+      if (!desktop_.shell) {
         ctx_.notify("plot '" + r.title + "': no window to read its pixels from", true);
         continue;
       }
       const fs::path path = free_output_path(stem, ".png");
-      shell_->capture(path.string(), r.rect, [this, path, title = r.title](const std::string& error) {
+      desktop_.shell->capture(path.string(), r.rect, [this, path, title = r.title](const std::string& error) {
         if (!error.empty()) return ctx_.notify("plot '" + title + "': " + error, true);
-        saved_.push_back(path.string());
+        desktop_.saved.push_back(path.string());
         ctx_.notify("plot '" + title + "': PNG saved to " + path.string(), false);
       });
     }
   }
 }
 
-void StudioApp::step_frame(int delta) {
-  ui::SceneBrowserState& b = ctx_.browser;
-  const auto& seqs = b.split == 0 ? ctx_.summary.train : ctx_.summary.test;
-  if (!ctx_.scene || b.sequence < 0 || b.sequence >= static_cast<int>(seqs.size())) return;
-  const int n = static_cast<int>(seqs[b.sequence].frames.size());
-  const int f = std::clamp(b.frame + delta, 0, std::max(0, n - 1));
-  if (f == b.frame) return;
-  b.frame = f;
-  ctx_.browsed_since_training = true;
-  on_frame_selected();
-}
-
 void StudioApp::handle_shortcuts() {
-  if (picker_.open) return;  // the picker has the keyboard
+  if (desktop_.picker.open) return;  // the picker has the keyboard
   for (ui::Shortcut s : ui::pressed_shortcuts()) switch (s) {
       case ui::Shortcut::kPlayPause:
-        if (ctx_.scene) ctx_.browser.playing = !ctx_.browser.playing;
+        browse_->toggle_play();
         break;
       case ui::Shortcut::kPreviousFrame:
-        step_frame(-1);
+        browse_->step_frame(-1);
         break;
       case ui::Shortcut::kNextFrame:
-        step_frame(+1);
+        browse_->step_frame(+1);
         break;
       case ui::Shortcut::kOpen:
         open_picker(ui::FolderKind::kScene, picker_start(ui::FolderKind::kScene));
@@ -156,18 +144,18 @@ void StudioApp::draw_menu_and_picker() {
   ui::MenuBarView view;
   view.recent = &recent_;
   view.output_dir = output_dir().string();
-  view.ui_scale = shell_ ? shell_->ui_scale() : 1.0f;
+  view.ui_scale = desktop_.shell ? desktop_.shell->ui_scale() : 1.0f;
   const float work_top = ui::work_area().y;
   const ui::MenuBarAction a = ui::draw_menu_bar(view);
-  ui_measure_.menu_bar_height = ui::work_area().y - work_top;
-  ui_measure_.font_px = ImGui::GetFontSize();
-  ui_measure_.frame_height = ImGui::GetFrameHeight();
+  desktop_.menu_bar_height = ui::work_area().y - work_top;
+  desktop_.font_px = ImGui::GetFontSize();
+  desktop_.frame_height = ImGui::GetFrameHeight();
   if (a.open_scene) open_picker(ui::FolderKind::kScene, picker_start(ui::FolderKind::kScene));
   if (a.open_model) open_picker(ui::FolderKind::kModel, picker_start(ui::FolderKind::kModel));
   if (a.recent_scene) open_scene(*a.recent_scene);
   if (a.recent_model) load_model(*a.recent_model);
   if (a.screenshot) save_screenshot();
-  if (a.quit) quit_ = true;
+  if (a.quit) desktop_.quit = true;
 }
 
 void StudioApp::write_desktop_state(Json& j) const {
@@ -177,27 +165,25 @@ void StudioApp::write_desktop_state(Json& j) const {
   j["notice"] = ctx_.notice;
   j["open_error"] = open_error_;
   j["output_dir"] = output_dir().string();
-  j["saved"] = saved_;
+  j["saved"] = desktop_.saved;
   j["recent"] = {{"scenes", recent_.scenes}, {"models", recent_.models}};
-  j["images_panel"] = {{"columns", images_state_.columns},
-                       {"tile_width", images_state_.tile_width},
-                       {"tiles_whole", images_state_.tiles_whole}};
-  j["ui"] = {{"scale", shell_ ? shell_->ui_scale() : 1.0f},
-             {"font_px", ui_measure_.font_px},
-             {"frame_height", ui_measure_.frame_height},
-             {"menu_bar_height", ui_measure_.menu_bar_height}};
+  j["ui"] = {{"scale", desktop_.shell ? desktop_.shell->ui_scale() : 1.0f},
+             {"font_px", desktop_.font_px},
+             {"frame_height", desktop_.frame_height},
+             {"menu_bar_height", desktop_.menu_bar_height}};
+  const ui::FolderPickerState& picker = desktop_.picker;
   Json entries = Json::array();
-  for (const ui::FolderEntry& e : picker_.listing.folders)
+  for (const ui::FolderEntry& e : picker.listing.folders)
     entries.push_back({{"name", e.name}, {"kind", ui::folder_kind_name(e.kind)}});
-  j["picker"] = {{"open", picker_.open},
-                 {"purpose", ui::folder_kind_name(picker_.purpose)},
-                 {"dir", picker_.listing.dir.string()},
+  j["picker"] = {{"open", picker.open},
+                 {"purpose", ui::folder_kind_name(picker.purpose)},
+                 {"dir", picker.listing.dir.string()},
                  {"entries", entries},
-                 {"selected", picker_.selected},
-                 {"files", picker_.listing.files},
-                 {"error", picker_.error}};
+                 {"selected", picker.selected},
+                 {"files", picker.listing.files},
+                 {"error", picker.error}};
   Json plots = Json::array();
-  for (const ui::PlotRecord& p : plots_) {
+  for (const ui::PlotRecord& p : desktop_.plots) {
     Json hover = nullptr;
     if (p.hover) hover = {{"series", p.hover_label}, {"index", p.hover->index}, {"x", p.hover->x}, {"y", p.hover->y}};
     plots.push_back({{"title", p.title},

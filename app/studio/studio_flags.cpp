@@ -174,7 +174,7 @@ void add_open_flags(std::vector<StudioFlag>& v) {
   }
   v.push_back(int_flag<int64_t>(
       "points", kGeneral, "point budget of the scene's cloud (--bench: 1000000)", 0, 50000000,
-      +[](S& s) -> int64_t& { return s.app.point_budget; }));
+      +[](S& s) -> int64_t& { return s.app.browse.point_budget; }));
   v.back().set = [set = v.back().set](S& s, const std::string& x) {
     set(s, x);
     s.points_given = true;
@@ -184,17 +184,17 @@ void add_open_flags(std::vector<StudioFlag>& v) {
       "once the scene's cloud, the browsed frame and its prediction (with --model) are shown, press the 3D view's "
       "\"export PLY\" with DIR: DIR/<scene>-cloud.ply, <scene>-<seq>-<frame>-gt.ply, ...-predicted.ply (as `scr "
       "export cloud` writes them)",
-      +[](S& s) -> fs::path& { return s.app.export_ply; }));
+      +[](S& s) -> fs::path& { return s.app.browse.export_ply; }));
 }
 
 // The training tab: start a run at once, its options and folder.
 void add_training_flags(std::vector<StudioFlag>& v) {
   v.push_back(bool_flag(
       "train", kGeneral, "start training at once (options: the cpu preset, --train-config, --train-set, --train-steps)",
-      +[](S& s) -> bool& { return s.app.train; }));
+      +[](S& s) -> bool& { return s.app.training.start; }));
   v.push_back(path_flag(
       "train-config", "F", kGeneral, "training options JSON merged into the cpu preset (as `scr train --config`)",
-      +[](S& s) -> fs::path& { return s.app.train_config; }));
+      +[](S& s) -> fs::path& { return s.app.training.config; }));
   {
     StudioFlag f{"train-set", "KEY=VALUE", kGeneral,
                  "a training option over the preset and --train-config (a key of `scr train --print-config`, e.g. "
@@ -203,22 +203,22 @@ void add_training_flags(std::vector<StudioFlag>& v) {
     f.set = [](S& s, const std::string& x) {
       TrainOptions check = TrainOptions::preset_options("cpu");
       cli::apply_field_setting(train_option_fields(), x, check, "--train-set");  // a bad one is a usage error now
-      s.app.train_settings.push_back(x);
+      s.app.training.settings.push_back(x);
     };
-    f.get = [](const S& s) -> Json { return s.app.train_settings; };
+    f.get = [](const S& s) -> Json { return s.app.training.settings; };
     v.push_back(f);
   }
   v.push_back(int_flag<int>(
       "train-steps", kGeneral, "run length in steps (max_steps; as --train-set max_steps=N)", 1, 2000000000,
-      +[](S& s) -> int& { return s.app.train_steps; }, 0));
+      +[](S& s) -> int& { return s.app.training.steps; }, 0));
   v.push_back(path_flag(
       "train-out", "DIR", kGeneral, "the run's model folder (default <cache>/studio/<scene>-model)",
-      +[](S& s) -> fs::path& { return s.app.train_out; }));
+      +[](S& s) -> fs::path& { return s.app.training.out; }));
   v.push_back(bool_flag(
       "train-force", kGeneral,
       "a new run may replace the model its folder holds (as `scr train --force`; the training tab's "
       "\"replace\")",
-      +[](S& s) -> bool& { return s.app.train_force; }));
+      +[](S& s) -> bool& { return s.app.training.force; }));
 }
 
 // The layout: the panel or tool shown first, the frame, where files go, the scale.
@@ -249,7 +249,7 @@ void add_layout_flags(std::vector<StudioFlag>& v) {
   }
   v.push_back(text_flag(
       "frame", "ID", kGeneral, "browse this frame first (e.g. seq-02/frame-000003)",
-      +[](S& s) -> std::string& { return s.app.frame; }));
+      +[](S& s) -> std::string& { return s.app.browse.frame; }));
   v.push_back(path_flag(
       "output-dir", "DIR", kGeneral,
       "where Ctrl+S screenshots and the plots' saved PNG / CSV files go (default <cache>/studio/output)",
@@ -281,28 +281,28 @@ void add_augment_flags(std::vector<StudioFlag>& v) {
       } catch (const Error& e) {
         throw UsageError(std::string("option --aug ") + e.what());
       }
-      s.app.aug_settings.push_back(x);
+      s.app.augment.settings.push_back(x);
     };
-    f.get = [](const S& s) -> Json { return s.app.aug_settings; };
+    f.get = [](const S& s) -> Json { return s.app.augment.settings; };
     v.push_back(f);
   }
   v.push_back(int_flag<uint64_t>(
       "aug-seed", kAugment, "the preview's seed (Shuffle draws a new one)", 0, 2000000000,
-      +[](S& s) -> uint64_t& { return s.app.aug_seed; }));
+      +[](S& s) -> uint64_t& { return s.app.augment.seed; }));
   v.push_back(int_flag<int>(
-      "aug-count", kAugment, "samples in the preview", 1, 16, +[](S& s) -> int& { return s.app.aug_count; }));
+      "aug-count", kAugment, "samples in the preview", 1, 16, +[](S& s) -> int& { return s.app.augment.count; }));
   v.push_back(choice_flag(
       "aug-mode", kAugment, "preview: mix (as training draws) | 2d | 3d", {"mix", "2d", "3d"},
-      +[](S& s) -> int& { return s.app.aug_mode; }));
+      +[](S& s) -> int& { return s.app.augment.mode; }));
   v.push_back(bool_flag(
       "aug-mask", kAugment, "overlay the mask (pixels without a label) on the preview",
-      +[](S& s) -> bool& { return s.app.aug_mask; }));
+      +[](S& s) -> bool& { return s.app.augment.mask; }));
   v.push_back(bool_flag(
       "aug-use", kAugment, "put the lab's ranges into the training options at start (\"Use for training\")",
-      +[](S& s) -> bool& { return s.app.aug_use; }));
+      +[](S& s) -> bool& { return s.app.augment.use; }));
   v.push_back(path_flag(
       "aug-save", "F", kAugment, "write the lab's ranges as a `scr train --config` file at start (\"Save\")",
-      +[](S& s) -> fs::path& { return s.app.aug_save; }));
+      +[](S& s) -> fs::path& { return s.app.augment.save; }));
 }
 
 // The solver's tools: the RANSAC player, the inspector, live localisation.
@@ -347,33 +347,33 @@ void add_tool_flags(std::vector<StudioFlag>& v) {
       "ransac-step", kTools,
       "the player's step shown: 0..K-1 the hypotheses, then the refinement steps, then the final "
       "pose",
-      0, 2000000000, +[](S& s) -> int& { return s.app.ransac_step; }));
+      0, 2000000000, +[](S& s) -> int& { return s.app.ransac.step; }));
   v.push_back(bool_flag(
       "evaluate", kTools, "the inspector evaluates the test split at once (a screenshot waits for it)",
-      +[](S& s) -> bool& { return s.app.evaluate; }));
+      +[](S& s) -> bool& { return s.app.inspector.evaluate; }));
   v.push_back(int_flag<int>(
       "inspect-row", kTools,
       "then sort worst first and open row N (0: the worst frame) in every panel (needs "
       "--evaluate)",
-      0, 100000000, +[](S& s) -> int& { return s.app.inspect_row; }, -1));
+      0, 100000000, +[](S& s) -> int& { return s.app.inspector.row; }, -1));
   v.push_back(path_flag(
       "export-figures", "DIR", kTools,
       "then write Figure 3/4 as PNG to DIR (the files of `scr eval --report`; needs --evaluate)",
-      +[](S& s) -> fs::path& { return s.app.export_figures; }));
+      +[](S& s) -> fs::path& { return s.app.inspector.export_figures; }));
   {
     StudioFlag f{"live", "fast|realtime", kTools,
                  "play the live localisation of a test sequence at once (a screenshot waits for its end and the frame "
                  "rate is printed on exit)"};
     f.set = [](S& s, const std::string& x) {
       if (x != "fast" && x != "realtime") throw UsageError("option --live: '" + x + "' is not one of fast, realtime");
-      s.app.live = x;
+      s.app.live.mode = x;
     };
-    f.get = [](const S& s) -> Json { return s.app.live.empty() ? Json(nullptr) : Json(s.app.live); };
+    f.get = [](const S& s) -> Json { return s.app.live.mode.empty() ? Json(nullptr) : Json(s.app.live.mode); };
     v.push_back(f);
   }
   v.push_back(text_flag(
       "live-sequence", "NAME", kTools, "the test sequence to play (default the first)",
-      +[](S& s) -> std::string& { return s.app.live_sequence; }));
+      +[](S& s) -> std::string& { return s.app.live.sequence; }));
 }
 
 // Runs without a user: screenshots, the benchmark, the window.
@@ -498,9 +498,9 @@ bool parse_studio_flags(int argc, char** argv, StudioSettings& s) {
   // The rules that tie flags together.
   if (s.bench && !s.shell.screenshot.empty()) throw UsageError("--bench and --screenshot do not go together");
   if (s.bench && s.app.scene_dir.empty()) throw UsageError("--bench needs --scene");
-  if (s.bench && !s.points_given) s.app.point_budget = 1000000;
-  if (s.bench) s.app.train_force = true;  // the bench trains into its --train-out again and again
-  if ((s.app.inspect_row >= 0 || !s.app.export_figures.empty()) && !s.app.evaluate)
+  if (s.bench && !s.points_given) s.app.browse.point_budget = 1000000;
+  if (s.bench) s.app.training.force = true;  // the bench trains into its --train-out again and again
+  if ((s.app.inspector.row >= 0 || !s.app.inspector.export_figures.empty()) && !s.app.inspector.evaluate)
     throw UsageError("--inspect-row and --export-figures need --evaluate");
   if (!s.tool_given && s.app.panel.kind == ui::PanelChoice::Kind::kTool) s.app.tool = s.app.panel.tool;
   s.app.screenshot = !s.shell.screenshot.empty() || s.bench;

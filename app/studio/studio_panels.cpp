@@ -1,5 +1,6 @@
-// scr-studio's shared panels (scene browser, images, 3D view, the tools' window, status bar): what each is
-// handed from the context and the app's shown state, and what its actions do. The panels themselves are in ui/.
+// scr-studio's window: where each panel goes (the browse view's scene browser, images and 3D view, the tools'
+// window, the status bar), what the tools' window and the status bar are handed, and what their actions do.
+// The panels themselves are in ui/.
 #include <imgui.h>
 
 #include "panels/folder_picker.h"
@@ -26,123 +27,32 @@ void StudioApp::draw_panels() {
   auto show = [&](Kind kind) {
     return !single || panel.kind == kind || (tool_view && (kind == Kind::kImages || kind == Kind::k3d));
   };
-  if (show(Kind::kScene)) draw_scene_panel(single ? full : layout.scene, fixed, flags);
-  if (show(Kind::kImages)) draw_images_panel(single ? (tool_view ? tools.images : full) : layout.images, fixed, flags);
-  if (show(Kind::k3d)) draw_view3d(single ? (tool_view ? tools.view3d : full) : layout.view3d, fixed, flags);
+  if (show(Kind::kScene)) {
+    const ui::SceneBrowserAction a =
+        browse_->draw_scene_panel(single ? full : layout.scene, fixed, flags, recent_.scenes, open_error_);
+    if (a.open) open_scene(*a.open);
+    if (a.browse) open_picker(ui::FolderKind::kScene, picker_start(ui::FolderKind::kScene));
+  }
+  if (show(Kind::kImages))
+    browse_->draw_images_panel(single ? (tool_view ? tools.images : full) : layout.images, fixed, flags);
+  if (show(Kind::k3d)) browse_->draw_view3d(single ? (tool_view ? tools.view3d : full) : layout.view3d, fixed, flags);
   if (!single || panel.kind == Kind::kTool)
     draw_tools(!single ? layout.training : tool_view ? tools.tool : full, fixed, flags);
   draw_status();
   // The picker (a modal over everything), the keys, the plots' saves (every plot has drawn).
   std::vector<ui::PickerAction> scripted;
-  scripted.swap(scripted_picker_);
+  scripted.swap(desktop_.scripted_picker);
+  ui::FolderPickerState& picker = desktop_.picker;
   if (auto chosen = ui::draw_folder_picker(
-          picker_, picker_.purpose == ui::FolderKind::kScene ? recent_.scenes : recent_.models, scripted)) {
-    if (picker_.purpose == ui::FolderKind::kScene)
+          picker, picker.purpose == ui::FolderKind::kScene ? recent_.scenes : recent_.models, scripted)) {
+    if (picker.purpose == ui::FolderKind::kScene)
       open_scene(chosen->string());
     else
       load_model(*chosen);
   }
   handle_shortcuts();
   take_plot_saves();
-  plots_ = ui::plot_records();
-}
-
-void StudioApp::draw_scene_panel(const ui::PanelRect& rect, bool fixed, int flags) {
-  ui::place_next_window(rect, fixed);
-  if (ImGui::Begin("Scene", nullptr, flags)) {
-    ui::SceneBrowserView view;
-    view.summary = &ctx_.summary;
-    view.recent = &recent_.scenes;
-    view.open_error = open_error_;
-    const auto& frame = ctx_.frame;
-    if (ctx_.requested_frame && (!frame || !(frame->id == *ctx_.requested_frame)))
-      view.frame_status = "loading " + ctx_.requested_frame->name() + " ...";
-    else if (frame && !frame->error.empty())
-      view.frame_status = "cannot show this frame: " + frame->error;
-    if (geometry_) {
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "point cloud: %zu points from %d/%d training frames%s%s", geometry_->point_count(),
-                    geometry_->frames_used, geometry_->frames_total, geometry_->complete ? "" : " (loading)",
-                    geometry_->frames_skipped ? ", some frames unreadable" : "");
-      view.geometry_status = buf;
-    } else if (ctx_.scene) {
-      view.geometry_status = "point cloud: loading ...";
-    }
-    for (const FrameId& id : filmstrip_ids_) {
-      auto it = thumbnails_.find(id.name());
-      view.filmstrip.push_back({id, it == thumbnails_.end() ? nullptr : it->second.get()});
-    }
-    ui::SceneBrowserAction a = ui::draw_scene_browser(view, ctx_.browser);
-    if (a.open) open_scene(*a.open);
-    if (a.browse) open_picker(ui::FolderKind::kScene, picker_start(ui::FolderKind::kScene));
-    if (a.frame_changed) {
-      ctx_.browsed_since_training = true;
-      on_frame_selected();
-    }
-  }
-  ImGui::End();
-}
-
-void StudioApp::draw_images_panel(const ui::PanelRect& rect, bool fixed, int flags) {
-  ui::place_next_window(rect, fixed);
-  if (ImGui::Begin("Images", nullptr, flags)) {
-    ui::ImagesView view;
-    const auto& frame = ctx_.frame;
-    view.frame_name = ctx_.requested_frame ? ctx_.requested_frame->name() : "";
-    if (frame && frame->frame) {
-      view.frame_name = frame->id.name();
-      view.color = frame->frame->color;
-      view.depth_m = frame->depth_m;
-      view.ground_truth = frame->frame->coords;
-    } else if (frame && !frame->error.empty()) {
-      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.5f, 0.4f, 1.0f));
-      ImGui::TextWrapped("%s: %s", frame->id.name().c_str(), frame->error.c_str());
-      ImGui::PopStyleColor();
-    }
-    view.color_tex = &tex_.color;
-    view.depth_tex = &tex_.depth;
-    view.ground_truth_tex = &tex_.ground_truth;
-    view.depth_lo_m = tex_.depth_lo;
-    view.depth_hi_m = tex_.depth_hi;
-    view.coords_note =
-        geometry_ && geometry_->complete ? "over the scene's box" : "over this frame's box (cloud loading)";
-    const ShownPrediction& p = prediction_;
-    if (p.frame && !p.frame->coords.empty()) {
-      view.prediction_label = p.label;
-      view.predicted = p.frame->coords;
-      view.prediction_truth = p.truth;  // computed with the error image, not every frame
-      view.error_m = p.error_m;
-      view.predicted_tex = &tex_.predicted;
-      view.error_tex = p.error_m.empty() ? nullptr : &tex_.error;
-      view.median_error_m = p.median_error_m;
-    }
-    view.prediction_hint =
-        ctx_.model_loading
-            ? "loading model ..."
-            : "Load a model (Training > Model folders, or --model) or start training to see predictions.";
-    ui::draw_images_panel(view, images_state_);
-    if (images_state_.error_range_changed) refresh_coordinate_images();
-  }
-  ImGui::End();
-}
-
-void StudioApp::draw_view3d(const ui::PanelRect& rect, bool fixed, int flags) {
-  ui::place_next_window(rect, fixed);
-  ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(4, 4));
-  if (ImGui::Begin("3D view", nullptr, flags)) {
-    ui::View3DInfo info;
-    info.bounds = coordinate_bounds();
-    if (geometry_) info.up = geometry_->up;
-    info.cloud_points = renderer_.point_count(ui::PointSlot::kCloud);
-    info.frame_points = renderer_.point_count(ui::PointSlot::kFrameGroundTruth);
-    info.predicted_points = renderer_.point_count(ui::PointSlot::kFramePredicted);
-    if (ctx_.scene && (!geometry_ || !geometry_->complete)) info.status = "loading point cloud ...";
-    info.export_note = export_ply_note();
-    const ui::View3DAction a = ui::draw_view3d_panel(renderer_, view3d_, info);
-    if (a.export_dir) export_ply_to(*a.export_dir);
-  }
-  ImGui::End();
-  ImGui::PopStyleVar();
+  desktop_.plots = ui::plot_records();
 }
 
 // The tools: tabs of one window in the full layout, or one tool filling its place with --panel TOOL.

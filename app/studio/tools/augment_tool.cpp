@@ -23,23 +23,23 @@ class AugmentTool final : public StudioTool {
   ui::Tool id() const override { return ui::Tool::kAugment; }
 
   void start() override {
-    const StudioOptions& o = ctx_.options;
+    const AugmentLabOptions& o = ctx_.options.augment;
     state_.options = ctx_.train_options.augmentation;  // after --train-config
-    for (const std::string& setting : o.aug_settings) {
+    for (const std::string& setting : o.settings) {
       try {
         ui::set_augment_option(state_.options, setting);
       } catch (const std::exception& e) {  // valid over the cpu preset (main checks) but not over this config's
         ctx_.notify("--aug " + setting + ": " + e.what(), true);
       }
     }
-    state_.seed = o.aug_seed;
-    state_.count = o.aug_count;
-    state_.mode = o.aug_mode;
-    state_.mask_overlay = o.aug_mask;
-    const fs::path save_path = o.aug_save.empty() ? default_cache_dir() / "studio" / "augmentation.json" : o.aug_save;
+    state_.seed = o.seed;
+    state_.count = o.count;
+    state_.mode = o.mode;
+    state_.mask_overlay = o.mask;
+    const fs::path save_path = o.save.empty() ? default_cache_dir() / "studio" / "augmentation.json" : o.save;
     std::snprintf(state_.save_path, sizeof state_.save_path, "%s", save_path.c_str());
-    if (o.aug_use) use_for_training("the training panel's options use these ranges");
-    if (!o.aug_save.empty()) save(o.aug_save, "saved " + o.aug_save.string(), false);
+    if (o.use) use_for_training("the training panel's options use these ranges");
+    if (!o.save.empty()) save(o.save, "saved " + o.save.string(), false);
   }
 
   void on_scene_opened() override {

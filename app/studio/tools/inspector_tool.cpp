@@ -25,7 +25,7 @@ class InspectorTool final : public StudioTool {
   ui::Tool id() const override { return ui::Tool::kInspector; }
 
   void start() override {
-    const fs::path& e = ctx_.options.export_figures;
+    const fs::path& e = ctx_.options.inspector.export_figures;
     const fs::path figures = e.empty() ? default_cache_dir() / "studio" / "figures" : e;
     std::snprintf(state_.export_dir, sizeof state_.export_dir, "%s", figures.c_str());
   }
@@ -45,7 +45,7 @@ class InspectorTool final : public StudioTool {
       version_ = v;
       if (e && e->request_id > floor_) take(e);
     }
-    if (ctx_.options.evaluate && !started_ && ctx_.scene && ctx_.source_ready()) evaluate();
+    if (ctx_.options.inspector.evaluate && !started_ && ctx_.scene && ctx_.source_ready()) evaluate();
   }
 
   void draw() override {
@@ -90,11 +90,11 @@ class InspectorTool final : public StudioTool {
   }
 
   bool ready() const override {
-    const StudioOptions& o = ctx_.options;
+    const InspectorToolOptions& o = ctx_.options.inspector;
     if (!ctx_.scene || !o.evaluate) return true;
     if (!ctx_.source.oracle && ctx_.model_pending()) return false;
     if (ctx_.source_ready() && (!started_ || !run_ || run_->request_id != request_id_)) return false;
-    if (o.inspect_row >= 0 && run_ && !inspect_row_done_) return false;
+    if (o.row >= 0 && run_ && !inspect_row_done_) return false;
     if (!o.export_figures.empty() && run_ && run_->error.empty() && !export_done_) return false;
     return true;
   }
@@ -166,10 +166,10 @@ class InspectorTool final : public StudioTool {
     state_.sort_note = "test-split order";
     figures_width_ = 0;  // drawn at the size they are shown, after the next draw (upload_figures)
     upload_figures(640);
-    const StudioOptions& o = ctx_.options;
-    if (o.inspect_row >= 0 && !inspect_row_done_) {
+    const InspectorToolOptions& o = ctx_.options.inspector;
+    if (o.row >= 0 && !inspect_row_done_) {
       sort_worst_first();
-      open_row(o.inspect_row);
+      open_row(o.row);
       inspect_row_done_ = true;
     }
     if (!o.export_figures.empty() && !export_done_ && e->error.empty()) {

@@ -22,7 +22,7 @@ class LiveTool final : public StudioTool {
 
   ui::Tool id() const override { return ui::Tool::kLive; }
 
-  void start() override { state_.realtime = ctx_.options.live == "realtime"; }
+  void start() override { state_.realtime = ctx_.options.live.mode == "realtime"; }
 
   void on_scene_opened() override {
     shut_down();
@@ -30,17 +30,17 @@ class LiveTool final : public StudioTool {
     results_.clear();
     frame_count_ = 0;
     state_ = {};
-    state_.realtime = ctx_.options.live == "realtime";
+    state_.realtime = ctx_.options.live.mode == "realtime";
     tex_position_ = -1;
   }
 
   void update() override {
     drain();
-    const StudioOptions& o = ctx_.options;
-    if (!o.live.empty() && !started_ && ctx_.scene && ctx_.source_ready()) {
+    const LiveToolOptions& o = ctx_.options.live;
+    if (!o.mode.empty() && !started_ && ctx_.scene && ctx_.source_ready()) {
       list_sequences();
       for (size_t i = 0; i < sequences_.size(); ++i)
-        if (sequences_[i] == o.live_sequence) state_.sequence = static_cast<int>(i);
+        if (sequences_[i] == o.sequence) state_.sequence = static_cast<int>(i);
       play(0);
     }
   }
@@ -85,7 +85,7 @@ class LiveTool final : public StudioTool {
   bool animating() const override { return session_ && session_->running(); }
 
   bool ready() const override {
-    if (!ctx_.scene || ctx_.options.live.empty()) return true;
+    if (!ctx_.scene || ctx_.options.live.mode.empty()) return true;
     if (!ctx_.source.oracle && ctx_.model_pending()) return false;
     return !ctx_.source_ready() || (started_ && !(session_ && !done_));
   }

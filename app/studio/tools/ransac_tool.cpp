@@ -23,7 +23,7 @@ class RansacTool final : public StudioTool {
 
   ui::Tool id() const override { return ui::Tool::kRansac; }
 
-  void start() override { state_.step = std::max(0, ctx_.options.ransac_step); }
+  void start() override { state_.step = std::max(0, ctx_.options.ransac.step); }
 
   void on_scene_opened() override {
     run_.reset();

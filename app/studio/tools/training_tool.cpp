@@ -37,27 +37,27 @@ TrainingTool::TrainingTool(StudioContext& ctx)
 TrainingTool::~TrainingTool() { shut_down(); }
 
 void TrainingTool::start() {
-  const StudioOptions& o = ctx_.options;
+  const TrainingToolOptions& o = ctx_.options.training;
   TrainOptions& t = ctx_.train_options;
-  if (!o.train_config.empty()) {
+  if (!o.config.empty()) {
     try {
-      t.merge_json(load_json_file(o.train_config), o.train_config.string());
+      t.merge_json(load_json_file(o.config), o.config.string());
       state_.preset = t.preset == "paper" ? 0 : 1;
     } catch (const std::exception& e) {
       ctx_.notify(std::string("training config: ") + e.what(), true);
     }
   }
-  for (const std::string& setting : o.train_settings) {
+  for (const std::string& setting : o.settings) {
     try {
       cli::apply_field_setting(train_option_fields(), setting, t, "--train-set");
     } catch (const std::exception& e) {  // valid over the cpu preset (checked by the parser) but not this config
       ctx_.notify(e.what(), true);
     }
   }
-  if (o.train_steps > 0) t.max_steps = o.train_steps;
-  if (!o.train_out.empty()) set_text(state_.out_dir, sizeof state_.out_dir, o.train_out.string());
-  if (!o.model_dir.empty()) set_text(state_.model_dir, sizeof state_.model_dir, o.model_dir);
-  state_.replace = o.train_force;
+  if (o.steps > 0) t.max_steps = o.steps;
+  if (!o.out.empty()) set_text(state_.out_dir, sizeof state_.out_dir, o.out.string());
+  if (!ctx_.options.model_dir.empty()) set_text(state_.model_dir, sizeof state_.model_dir, ctx_.options.model_dir);
+  state_.replace = o.force;
 }
 
 void TrainingTool::on_scene_opened() {
@@ -106,8 +106,7 @@ void TrainingTool::on_model_loaded() {
 
 void TrainingTool::update() {
   drain();
-  const StudioOptions& o = ctx_.options;
-  if (o.train && !started_ && ctx_.scene && history_.outcome.empty()) start_training();
+  if (ctx_.options.training.start && !started_ && ctx_.scene && history_.outcome.empty()) start_training();
 }
 
 void TrainingTool::drain() {
@@ -237,7 +236,7 @@ void TrainingTool::draw() {
 }
 
 bool TrainingTool::ready() const {
-  if (!ctx_.options.train || !ctx_.scene) return true;
+  if (!ctx_.options.training.start || !ctx_.scene) return true;
   if (running()) return false;
   if (!started_) return !history_.outcome.empty();  // (a start that failed has an outcome)
   if (history_.outcome.empty()) return false;
