@@ -292,40 +292,47 @@ int cmd_eval(int argc, char** argv) {
   return 0;
 }
 
-int cmd_bench_net(int argc, char** argv) {
-  Args args("bench net",
-            "Network timings: full-frame forward at 640x480 vs the patch network on the solver's 1600 patches (Table "
-            "3), the forward's GFLOP/s against a 2048 x 2048 matrix product's in the same precision (the forward's "
-            "time at that rate is a practical floor), and training throughput per preset.");
-  args.option("device", "NAME", "cpu | cuda | auto", "auto")
-      .option("threads", "N", "LibTorch intra-op threads (0 = default)", "0")
-      .option("runs", "N", "timed runs per figure (after one warm-up)", "5")
-      .option("json", "FILE", "write the rows as JSON");
-  if (!args.parse(argc, argv)) return 0;
-  std::string device = resolve_device(args.get("device"));
-  int threads = torch_threads(args.get_int("threads"));
-  int runs = args.get_int("runs");
-  Json rows = Json::array();
-  std::printf("device %s, %d threads, %d runs each; %s\n\n", device.c_str(), threads, runs, torch_build_info().c_str());
-  std::printf("CoordNet width 1: %lld parameters (%.0f MB float32); patch network: %lld parameters\n",
-              static_cast<long long>(coord_net_parameters(1.0)), coord_net_parameters(1.0) * 4.0 / (1024 * 1024),
-              static_cast<long long>(patch_net_parameters()));
+// scr bench net's tables. Each section prints its rows under its header and adds them to `rows` (--json).
+struct NetBench {
+  std::string device;
+  int threads = 0, runs = 0;
   // The variants timed side by side: fp32 as the network ran before precision and memory format were
   // options, then what the CPU's bf16 and channels-last give (bf16 rows only where the CPU reports it, or
   // on cuda). The cpu preset's own variant (its levels) is timed last.
   std::vector<NetVariant> variants;
-  if (device == "cuda") {
-    variants = {NetVariant{"fp32", false, 7}, NetVariant{"fp32", true, 7}, NetVariant{"bf16", false, 7},
-                NetVariant{"bf16", true, 7}};
-  } else {
-    variants = {NetVariant{"fp32", false, 7}, NetVariant{"fp32", true, 7}};
-    if (cpu_features().bf16())
-      variants.insert(variants.end(), {NetVariant{"bf16", false, 7}, NetVariant{"bf16", true, 7}});
+  TrainOptions cpu = TrainOptions::preset_options("cpu");
+  std::string forward_prefix = "full-frame CoordNet, 640x480, width 1, ";
+  std::string local_prefix = "local network, " + std::to_string(cpu.model.input_width) + "x" +
+                             std::to_string(cpu.model.input_height) + ", width 1, ";
+  double forward_gflop = 0;  // the 640x480 forward's work (Table 1's 7 levels)
+  int lw = 52;               // the label column: the fixed labels (headers, patch, speed-up, matrix product) fit in 52
+  Json rows = Json::array();
+
+  NetBench(std::string device_, int threads_, int runs_) : device(std::move(device_)), threads(threads_), runs(runs_) {
+    if (device == "cuda") {
+      variants = {NetVariant{"fp32", false, 7}, NetVariant{"fp32", true, 7}, NetVariant{"bf16", false, 7},
+                  NetVariant{"bf16", true, 7}};
+    } else {
+      variants = {NetVariant{"fp32", false, 7}, NetVariant{"fp32", true, 7}};
+      if (cpu_features().bf16())
+        variants.insert(variants.end(), {NetVariant{"bf16", false, 7}, NetVariant{"bf16", true, 7}});
+    }
+    size_t label_width = static_cast<size_t>(lw);
+    for (const NetVariant& v : variants)
+      label_width =
+          std::max({label_width, forward_prefix.size() + v.label().size(), local_prefix.size() + v.label().size()});
+    for (const char* name : {"cpu", "cpu-table1", "paper"}) {
+      const TrainOptions o = TrainOptions::preset_options(name);
+      for (const NetVariant& v : step_variants_of(o, std::string(name) == "paper"))
+        label_width = std::max(label_width, step_label(name, o, v).size());
+    }
+    lw = static_cast<int>(label_width);
+    forward_gflop = forward_gflop_at(7);
   }
-  // The training-step rows of each preset (the cpu preset's own levels added; the paper's step only in its
-  // first and last variant on a CPU: 50 s a step on two cores), and every row's label, so that the label
-  // column fits the longest of them.
-  auto step_variants_of = [&](const TrainOptions& o, bool paper) {
+
+  // The training-step rows of a preset (the cpu preset's own levels added; the paper's step only in its
+  // first and last variant on a CPU: 50 s a step on two cores).
+  std::vector<NetVariant> step_variants_of(const TrainOptions& o, bool paper) const {
     if (o.model.architecture == kLocal) {
       std::vector<NetVariant> local;
       for (const NetVariant& v : variants) local.push_back(NetVariant{v.precision, v.channels_last, 7, kLocal});
@@ -336,138 +343,161 @@ int cmd_bench_net(int argc, char** argv) {
       for (const NetVariant& v : variants) out.push_back(NetVariant{v.precision, v.channels_last, o.model.levels});
     if (paper && device != "cuda") out = {variants.front(), variants.back()};
     return out;
-  };
-  auto step_label = [](const char* name, const TrainOptions& o, const NetVariant& v) {
+  }
+  static std::string step_label(const char* name, const TrainOptions& o, const NetVariant& v) {
     char label[200];
     std::snprintf(label, sizeof label, "%s: width %.2g%s, %dx%d, batch %d, %s", name, o.model.width,
                   o.model.batch_norm ? " BN" : "", o.model.input_width, o.model.input_height, o.batch_size,
                   v.label().c_str());
     return std::string(label);
-  };
-  const std::string forward_prefix = "full-frame CoordNet, 640x480, width 1, ";
-  const TrainOptions cpu = TrainOptions::preset_options("cpu");
-  const std::string local_prefix = "local network, " + std::to_string(cpu.model.input_width) + "x" +
-                                   std::to_string(cpu.model.input_height) + ", width 1, ";
-  size_t label_width = 52;  // the fixed labels (headers, patch, speed-up, matrix product) fit in 52
-  for (const NetVariant& v : variants)
-    label_width =
-        std::max({label_width, forward_prefix.size() + v.label().size(), local_prefix.size() + v.label().size()});
-  for (const char* name : {"cpu", "cpu-table1", "paper"}) {
-    const TrainOptions o = TrainOptions::preset_options(name);
-    for (const NetVariant& v : step_variants_of(o, std::string(name) == "paper"))
-      label_width = std::max(label_width, step_label(name, o, v).size());
   }
-  const int lw = static_cast<int>(label_width);
-  std::printf("CPU bf16 support: %s\n", cpu_features().describe().c_str());
-  TimingStats patch = time_patch_forward(1600, 200, device, std::max(1, runs / 2));
   // The forward's work, so that each row also says its rate (GFLOP/s: two operations a multiply-add).
-  auto forward_gflop_at = [](int levels) {
+  static double forward_gflop_at(int levels) {
     return 2.0 * static_cast<double>(coord_net_forward_macs(1.0, 640, 480, levels)) / 1e9;
-  };
-  const double forward_gflop = forward_gflop_at(7);
-  std::printf("full-frame CoordNet width 1 at 640x480: %.1f GFLOP a forward (convolutions)\n", forward_gflop);
-  std::printf("\n%-*s %10s %10s %10s\n", lw, "forward (Table 3)", "median ms", "p90 ms", "GFLOP/s");
-  double full_fp32_ms = 0;
-  std::vector<std::string> precisions;  // those the forward rows use, in their order
-  for (const NetVariant& v : variants) {
-    TimingStats full = time_full_frame_forward(1.0, 640, 480, device, runs, v);
-    if (full_fp32_ms == 0) full_fp32_ms = full.median_ms;
-    if (std::find(precisions.begin(), precisions.end(), v.precision) == precisions.end())
-      precisions.push_back(v.precision);
-    // (each count builds a width-1 network, 121 MB of weights: only for levels other than Table 1's)
-    const double gflop = v.levels == 7 ? forward_gflop : forward_gflop_at(v.levels);
-    const double rate = gflop / (full.median_ms / 1000.0);
-    std::printf("%-*s %10.1f %10.1f %10.1f\n", lw, (forward_prefix + v.label()).c_str(), full.median_ms, full.p90_ms,
-                rate);
-    rows.push_back({{"figure", "forward_full_frame_640x480"},
-                    {"variant", v.label()},
-                    {"precision", v.precision},
-                    {"channels_last", v.channels_last},
-                    {"device", device},
-                    {"threads", threads},
-                    {"median_ms", full.median_ms},
-                    {"p90_ms", full.p90_ms},
-                    {"gflop", gflop},
-                    {"gflop_per_s", rate}});
   }
-  // The cpu preset's local network at its own input: what one of its predictions costs.
-  const double local_gflop =
-      2.0 * static_cast<double>(coord_net_forward_macs(1.0, cpu.model.input_width, cpu.model.input_height, 7, kLocal)) /
-      1e9;
-  for (const NetVariant& v : variants) {
-    const NetVariant lv{v.precision, v.channels_last, 7, kLocal};
-    TimingStats t = time_full_frame_forward(1.0, cpu.model.input_width, cpu.model.input_height, device, runs, lv);
-    const double rate = local_gflop / (t.median_ms / 1000.0);
-    std::printf("%-*s %10.1f %10.1f %10.1f\n", lw, (local_prefix + v.label()).c_str(), t.median_ms, t.p90_ms, rate);
-    rows.push_back({{"figure", "forward_local_" + std::to_string(cpu.model.input_width) + "x" +
-                                   std::to_string(cpu.model.input_height)},
-                    {"variant", lv.label()},
-                    {"precision", v.precision},
-                    {"channels_last", v.channels_last},
-                    {"device", device},
-                    {"threads", threads},
-                    {"median_ms", t.median_ms},
-                    {"p90_ms", t.p90_ms},
-                    {"gflop", local_gflop},
-                    {"gflop_per_s", rate}});
-  }
-  std::printf("%-*s %10.1f %10.1f\n", lw, "patch network, 1600 patches of 42x42, fp32", patch.median_ms, patch.p90_ms);
-  std::printf("%-*s %10.1fx\n", lw, "full-frame speed-up (fp32)", patch.median_ms / full_fp32_ms);
-  rows.push_back({{"figure", "forward_patch_1600"},
-                  {"device", device},
-                  {"threads", threads},
-                  {"median_ms", patch.median_ms},
-                  {"p90_ms", patch.p90_ms}});
-  // The yardstick: a large matrix product's rate in each precision, and the forward's time at that rate
-  // (a floor for the forward in practice: convolutions seldom run faster than the densest product).
-  constexpr int kMatmulN = 2048;
-  std::printf("\n%-*s %10s %10s %10s\n", lw, "yardstick: 2048 x 2048 matrix product", "median ms", "GFLOP/s",
-              "fwd at it");
-  for (const std::string& precision : precisions) {
-    TimingStats m = time_matmul(kMatmulN, precision, device, runs);
-    const double rate = 2.0 * kMatmulN * kMatmulN * static_cast<double>(kMatmulN) / 1e9 / (m.median_ms / 1000.0);
-    const double forward_ms = forward_gflop / rate * 1000.0;
-    std::printf("%-*s %10.1f %10.1f %7.0f ms\n", lw, ("matrix product, " + precision).c_str(), m.median_ms, rate,
-                forward_ms);
-    rows.push_back({{"figure", "matmul_2048"},
-                    {"precision", precision},
-                    {"device", device},
-                    {"threads", threads},
-                    {"median_ms", m.median_ms},
-                    {"gflop_per_s", rate},
-                    {"forward_full_frame_640x480_at_this_rate_ms", forward_ms}});
-  }
-  std::printf("(fwd at it: the 640x480 forward's %.1f GFLOP at the matrix product's rate)\n", forward_gflop);
-  if (device == "cuda")
-    std::printf(
-        "(on cuda the fp32 product is cuBLAS's full fp32, while the fp32 convolutions may run in TF32 (the\n"
-        " LibTorch line above): there the fp32 forward can beat the product's rate)\n");
-  std::printf("\n%-*s %10s %10s\n", lw, "training step (forward+backward+Adam)", "median ms", "images/s");
-  for (const char* name : {"cpu", "cpu-table1", "paper"}) {
-    const TrainOptions o = TrainOptions::preset_options(name);
-    const bool paper_on_cpu = std::string(name) == "paper" && device != "cuda";  // 50 s a step on two cores
-    for (const NetVariant& v : step_variants_of(o, std::string(name) == "paper")) {
-      // One network on this command's threads: the preset's replicas are not modelled here (the trainer's
-      // log gives the steps/s of a real run).
-      TimingStats t = time_train_step(o.model.width, o.model.batch_norm, o.model.input_width, o.model.input_height,
-                                      o.batch_size, device, std::max(1, runs / (paper_on_cpu ? 5 : 1)), v);
-      std::printf("%-*s %10.1f %10.1f\n", lw, step_label(name, o, v).c_str(), t.median_ms,
-                  o.batch_size * 1000.0 / t.median_ms);
-      rows.push_back({{"figure", std::string("train_step_") + name},
-                      {"architecture", v.architecture},
+
+  // Table 3: the full-frame forward in each variant, the cpu preset's local network, the patch network.
+  // Returns the precisions the forward rows used, in their order.
+  std::vector<std::string> forward_rows(const TimingStats& patch) {
+    std::printf("\n%-*s %10s %10s %10s\n", lw, "forward (Table 3)", "median ms", "p90 ms", "GFLOP/s");
+    double full_fp32_ms = 0;
+    std::vector<std::string> precisions;
+    for (const NetVariant& v : variants) {
+      TimingStats full = time_full_frame_forward(1.0, 640, 480, device, runs, v);
+      if (full_fp32_ms == 0) full_fp32_ms = full.median_ms;
+      if (std::find(precisions.begin(), precisions.end(), v.precision) == precisions.end())
+        precisions.push_back(v.precision);
+      // (each count builds a width-1 network, 121 MB of weights: only for levels other than Table 1's)
+      const double gflop = v.levels == 7 ? forward_gflop : forward_gflop_at(v.levels);
+      const double rate = gflop / (full.median_ms / 1000.0);
+      std::printf("%-*s %10.1f %10.1f %10.1f\n", lw, (forward_prefix + v.label()).c_str(), full.median_ms, full.p90_ms,
+                  rate);
+      rows.push_back({{"figure", "forward_full_frame_640x480"},
                       {"variant", v.label()},
                       {"precision", v.precision},
                       {"channels_last", v.channels_last},
-                      {"levels", v.levels},
+                      {"device", device},
+                      {"threads", threads},
+                      {"median_ms", full.median_ms},
+                      {"p90_ms", full.p90_ms},
+                      {"gflop", gflop},
+                      {"gflop_per_s", rate}});
+    }
+    // The cpu preset's local network at its own input: what one of its predictions costs.
+    const double local_gflop =
+        2.0 *
+        static_cast<double>(coord_net_forward_macs(1.0, cpu.model.input_width, cpu.model.input_height, 7, kLocal)) /
+        1e9;
+    for (const NetVariant& v : variants) {
+      const NetVariant lv{v.precision, v.channels_last, 7, kLocal};
+      TimingStats t = time_full_frame_forward(1.0, cpu.model.input_width, cpu.model.input_height, device, runs, lv);
+      const double rate = local_gflop / (t.median_ms / 1000.0);
+      std::printf("%-*s %10.1f %10.1f %10.1f\n", lw, (local_prefix + v.label()).c_str(), t.median_ms, t.p90_ms, rate);
+      rows.push_back({{"figure", "forward_local_" + std::to_string(cpu.model.input_width) + "x" +
+                                     std::to_string(cpu.model.input_height)},
+                      {"variant", lv.label()},
+                      {"precision", v.precision},
+                      {"channels_last", v.channels_last},
                       {"device", device},
                       {"threads", threads},
                       {"median_ms", t.median_ms},
-                      {"images_per_s", o.batch_size * 1000.0 / t.median_ms}});
+                      {"p90_ms", t.p90_ms},
+                      {"gflop", local_gflop},
+                      {"gflop_per_s", rate}});
     }
+    std::printf("%-*s %10.1f %10.1f\n", lw, "patch network, 1600 patches of 42x42, fp32", patch.median_ms,
+                patch.p90_ms);
+    std::printf("%-*s %10.1fx\n", lw, "full-frame speed-up (fp32)", patch.median_ms / full_fp32_ms);
+    rows.push_back({{"figure", "forward_patch_1600"},
+                    {"device", device},
+                    {"threads", threads},
+                    {"median_ms", patch.median_ms},
+                    {"p90_ms", patch.p90_ms}});
+    return precisions;
   }
-  std::printf("(one network on %d thread(s); a preset's replicas are not modelled: scr train logs its steps/s)\n",
-              threads);
-  if (!args.get("json").empty()) save_json_file(args.get("json"), rows);
+
+  // The yardstick: a large matrix product's rate in each precision, and the forward's time at that rate
+  // (a floor for the forward in practice: convolutions seldom run faster than the densest product).
+  void yardstick_rows(const std::vector<std::string>& precisions) {
+    constexpr int kMatmulN = 2048;
+    std::printf("\n%-*s %10s %10s %10s\n", lw, "yardstick: 2048 x 2048 matrix product", "median ms", "GFLOP/s",
+                "fwd at it");
+    for (const std::string& precision : precisions) {
+      TimingStats m = time_matmul(kMatmulN, precision, device, runs);
+      const double rate = 2.0 * kMatmulN * kMatmulN * static_cast<double>(kMatmulN) / 1e9 / (m.median_ms / 1000.0);
+      const double forward_ms = forward_gflop / rate * 1000.0;
+      std::printf("%-*s %10.1f %10.1f %7.0f ms\n", lw, ("matrix product, " + precision).c_str(), m.median_ms, rate,
+                  forward_ms);
+      rows.push_back({{"figure", "matmul_2048"},
+                      {"precision", precision},
+                      {"device", device},
+                      {"threads", threads},
+                      {"median_ms", m.median_ms},
+                      {"gflop_per_s", rate},
+                      {"forward_full_frame_640x480_at_this_rate_ms", forward_ms}});
+    }
+    std::printf("(fwd at it: the 640x480 forward's %.1f GFLOP at the matrix product's rate)\n", forward_gflop);
+    if (device == "cuda")
+      std::printf(
+          "(on cuda the fp32 product is cuBLAS's full fp32, while the fp32 convolutions may run in TF32 (the\n"
+          " LibTorch line above): there the fp32 forward can beat the product's rate)\n");
+  }
+
+  // Training throughput per preset: forward + backward + Adam of one network on this command's threads.
+  void train_step_rows() {
+    std::printf("\n%-*s %10s %10s\n", lw, "training step (forward+backward+Adam)", "median ms", "images/s");
+    for (const char* name : {"cpu", "cpu-table1", "paper"}) {
+      const TrainOptions o = TrainOptions::preset_options(name);
+      const bool paper_on_cpu = std::string(name) == "paper" && device != "cuda";  // 50 s a step on two cores
+      for (const NetVariant& v : step_variants_of(o, std::string(name) == "paper")) {
+        // One network on this command's threads: the preset's replicas are not modelled here (the trainer's
+        // log gives the steps/s of a real run).
+        TimingStats t = time_train_step(o.model.width, o.model.batch_norm, o.model.input_width, o.model.input_height,
+                                        o.batch_size, device, std::max(1, runs / (paper_on_cpu ? 5 : 1)), v);
+        std::printf("%-*s %10.1f %10.1f\n", lw, step_label(name, o, v).c_str(), t.median_ms,
+                    o.batch_size * 1000.0 / t.median_ms);
+        rows.push_back({{"figure", std::string("train_step_") + name},
+                        {"architecture", v.architecture},
+                        {"variant", v.label()},
+                        {"precision", v.precision},
+                        {"channels_last", v.channels_last},
+                        {"levels", v.levels},
+                        {"device", device},
+                        {"threads", threads},
+                        {"median_ms", t.median_ms},
+                        {"images_per_s", o.batch_size * 1000.0 / t.median_ms}});
+      }
+    }
+    std::printf("(one network on %d thread(s); a preset's replicas are not modelled: scr train logs its steps/s)\n",
+                threads);
+  }
+};
+
+int cmd_bench_net(int argc, char** argv) {
+  Args args("bench net",
+            "Network timings: full-frame forward at 640x480 vs the patch network on the solver's 1600 patches (Table "
+            "3), the forward's GFLOP/s against a 2048 x 2048 matrix product's in the same precision (the forward's "
+            "time at that rate is a practical floor), and training throughput per preset.");
+  args.option("device", "NAME", "cpu | cuda | auto", "auto")
+      .option("threads", "N", "LibTorch intra-op threads (0 = default)", "0")
+      .option("runs", "N", "timed runs per figure (after one warm-up)", "5")
+      .option("json", "FILE", "write the rows as JSON");
+  if (!args.parse(argc, argv)) return 0;
+  const std::string device = resolve_device(args.get("device"));
+  const int threads = torch_threads(args.get_int("threads"));
+  const int runs = args.get_int("runs");
+  std::printf("device %s, %d threads, %d runs each; %s\n\n", device.c_str(), threads, runs, torch_build_info().c_str());
+  std::printf("CoordNet width 1: %lld parameters (%.0f MB float32); patch network: %lld parameters\n",
+              static_cast<long long>(coord_net_parameters(1.0)), coord_net_parameters(1.0) * 4.0 / (1024 * 1024),
+              static_cast<long long>(patch_net_parameters()));
+  NetBench bench(device, threads, runs);
+  std::printf("CPU bf16 support: %s\n", cpu_features().describe().c_str());
+  const TimingStats patch = time_patch_forward(1600, 200, device, std::max(1, runs / 2));
+  std::printf("full-frame CoordNet width 1 at 640x480: %.1f GFLOP a forward (convolutions)\n", bench.forward_gflop);
+  const std::vector<std::string> precisions = bench.forward_rows(patch);
+  bench.yardstick_rows(precisions);
+  bench.train_step_rows();
+  if (!args.get("json").empty()) save_json_file(args.get("json"), bench.rows);
   return 0;
 }
 

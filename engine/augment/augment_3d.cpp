@@ -78,28 +78,20 @@ Scratch& thread_scratch() {
   return scratch;
 }
 
-}  // namespace
+// The new camera's projection K * [R | t], row-major; row 2 gives the depth since K's last row is (0 0 1).
+struct Projection {
+  double p00, p01, p02, p03, p10, p11, p12, p13, p20, p21, p22, p23;
+};
 
-Frame augment_3d(const Frame& sample, const Perturb3dParams& params, uint64_t noise_seed, const AugmentOptions& options,
-                 Reproject3dStats* stats_out) {
-  check_augment_input(sample, "augment 3d");
+// Pass 1: project every valid point; the nearest pixel (floor(u + 0.5), floor(v + 0.5)) keeps the
+// nearest point. Points at z <= near are dropped (they would project mirrored). Fills s.pu, s.pv, s.pz (all
+// source pixels), s.depth and s.owner (reset here).
+void project_points(const Frame& sample, const Projection& pr, double near, Scratch& s, Reproject3dStats& st) {
   const int w = sample.width(), h = sample.height();
   const size_t n = static_cast<size_t>(w) * h;
-  const PinholeCamera& cam = sample.camera;
-  const Rigid3 world_from_new = sample.world_from_cam * params.delta();
-  const Rigid3 new_from_world = world_from_new.inverse();
-
-  // Projection K * [R | t] of the new camera, row-major; row 2 gives the depth since K's last row is (0 0 1).
-  const Eigen::Matrix3d kr = cam.K() * new_from_world.rotation;
-  const Eigen::Vector3d kt = cam.K() * new_from_world.translation;
-  const double p00 = kr(0, 0), p01 = kr(0, 1), p02 = kr(0, 2), p03 = kt(0);
-  const double p10 = kr(1, 0), p11 = kr(1, 1), p12 = kr(1, 2), p13 = kt(1);
-  const double p20 = kr(2, 0), p21 = kr(2, 1), p22 = kr(2, 2), p23 = kt(2);
-  const double near = options.near_m;
-  const double ratio = options.splat_depth_ratio;
-  const double max_radius = options.splat_max_radius_px;
-
-  Scratch& s = thread_scratch();
+  const double p00 = pr.p00, p01 = pr.p01, p02 = pr.p02, p03 = pr.p03;
+  const double p10 = pr.p10, p11 = pr.p11, p12 = pr.p12, p13 = pr.p13;
+  const double p20 = pr.p20, p21 = pr.p21, p22 = pr.p22, p23 = pr.p23;
   s.pu.resize(n);
   s.pv.resize(n);
   s.pz.resize(n);
@@ -107,10 +99,6 @@ Frame augment_3d(const Frame& sample, const Perturb3dParams& params, uint64_t no
   s.owner.assign(n, kNone);
   float* depth = s.depth.data();
   int32_t* owner = s.owner.data();
-  Reproject3dStats st;
-
-  // Pass 1: project every valid point; the nearest pixel (floor(u + 0.5), floor(v + 0.5)) keeps the
-  // nearest point. Points at z <= near are dropped (they would project mirrored).
   const double u_end = w - 0.5, v_end = h - 0.5;
   for (int y = 0; y < h; ++y) {
     const float* c = sample.coords.ptr<float>(y);
@@ -146,78 +134,89 @@ Frame augment_3d(const Frame& sample, const Perturb3dParams& params, uint64_t no
       }
     }
   }
+}
 
-  // Pass 2: splats. A point's box has half-extent 0.5 * (|a| + |b|) per axis, a and b the largest projected
-  // offsets to its depth-continuous left/right and up/down source neighbours: the boxes of a locally affine
-  // grid cover every pixel centre between the points. A splat takes a pixel that is empty, that holds a
-  // farther splat, or that holds an exact point farther by more than `ratio` (background seen through a
-  // pinhole of a magnified foreground); it keeps exact points of its own surface.
-  if (max_radius >= 0.5) {
-    const float ratio_f = static_cast<float>(ratio);
-    const float max_radius_f = static_cast<float>(max_radius);
-    const float margin = static_cast<float>(kSplatMargin);
-    const float u_lo = -0.5f - max_radius_f, u_hi = static_cast<float>(u_end) + max_radius_f;
-    const float v_lo = -0.5f - max_radius_f, v_hi = static_cast<float>(v_end) + max_radius_f;
-    const size_t wn = static_cast<size_t>(w);
-    for (auto* b : {&s.up_u, &s.up_v, &s.down_u, &s.down_v, &s.hx, &s.hy}) b->assign(wn, 0.0f);
-    s.right_u.assign(wn + 1, 0.0f);
-    s.right_v.assign(wn + 1, 0.0f);
-    float* const rows_u[2] = {s.up_u.data(), s.down_u.data()};  // the "down" of row y is the "up" of row y + 1
-    float* const rows_v[2] = {s.up_v.data(), s.down_v.data()};
-    float* const right_u = s.right_u.data();
-    float* const right_v = s.right_v.data();
-    float* const hx = s.hx.data();
-    float* const hy = s.hy.data();
-    for (int y = 0; y < h; ++y) {
-      const size_t row0 = static_cast<size_t>(y) * w;
-      const float* pu = s.pu.data() + row0;
-      const float* pv = s.pv.data() + row0;
-      const float* pz = s.pz.data() + row0;
-      const float* const up_u = rows_u[y & 1];
-      const float* const up_v = rows_v[y & 1];
-      float* const down_u = rows_u[(y + 1) & 1];
-      float* const down_v = rows_v[(y + 1) & 1];
-      if (y + 1 < h) {
-        neighbour_offsets(pu, pv, pz, pu + w, pv + w, pz + w, down_u, down_v, w, ratio_f);
-      } else {
-        std::fill(down_u, down_u + wn, 0.0f);
-        std::fill(down_v, down_v + wn, 0.0f);
-      }
-      neighbour_offsets(pu, pv, pz, pu + 1, pv + 1, pz + 1, right_u + 1, right_v + 1, w - 1, ratio_f);
-      splat_extents(right_u, up_u, down_u, hx, w, max_radius_f, margin);
-      splat_extents(right_v, up_v, down_v, hy, w, max_radius_f, margin);
-      for (int x = 0; x < w; ++x) {
-        // A box with both half-extents < 0.5 holds at most the point's own nearest pixel: nothing to add.
-        if (hx[x] < 0.5f && hy[x] < 0.5f) continue;
-        const float z = pz[x], u = pu[x], v = pv[x];
-        if (z <= 0.0f) continue;
-        // No box of a point this far outside reaches the image.
-        if (!(u > u_lo && u < u_hi && v > v_lo && v < v_hi)) continue;
-        const int x0 = std::max(0, ceil_to_int(u - hx[x])), x1 = std::min(w - 1, floor_to_int(u + hx[x]));
-        const int y0 = std::max(0, ceil_to_int(v - hy[x])), y1 = std::min(h - 1, floor_to_int(v + hy[x]));
-        if (x0 > x1 || y0 > y1) continue;
-        // A box of only the point's own nearest pixel adds nothing to pass 1.
-        if (x0 == x1 && y0 == y1 && std::abs(x0 - u) <= 0.5f && std::abs(y0 - v) <= 0.5f) continue;
-        const float z_keep_exact = z * (1.0f + ratio_f);
-        const int32_t code = splat_code(static_cast<int32_t>(row0 + x));
-        for (int yy = y0; yy <= y1; ++yy) {
-          float* d = depth + static_cast<size_t>(yy) * w;
-          int32_t* ow = owner + static_cast<size_t>(yy) * w;
-          for (int xx = x0; xx <= x1; ++xx) {
-            const int32_t cur = ow[xx];
-            const bool take_it = cur == kNone || (cur >= 0 ? d[xx] > z_keep_exact : d[xx] > z);
-            if (take_it) {
-              d[xx] = z;
-              ow[xx] = code;
-            }
+// Pass 2: splats. A point's box has half-extent 0.5 * (|a| + |b|) per axis, a and b the largest projected
+// offsets to its depth-continuous left/right and up/down source neighbours: the boxes of a locally affine
+// grid cover every pixel centre between the points. A splat takes a pixel that is empty, that holds a
+// farther splat, or that holds an exact point farther by more than `ratio` (background seen through a
+// pinhole of a magnified foreground); it keeps exact points of its own surface. Over s.depth and s.owner.
+void splat_points(int w, int h, double ratio, double max_radius, Scratch& s) {
+  if (!(max_radius >= 0.5)) return;  // no box would reach beyond its own point's pixel
+  float* depth = s.depth.data();
+  int32_t* owner = s.owner.data();
+  const double u_end = w - 0.5, v_end = h - 0.5;
+  const float ratio_f = static_cast<float>(ratio);
+  const float max_radius_f = static_cast<float>(max_radius);
+  const float margin = static_cast<float>(kSplatMargin);
+  const float u_lo = -0.5f - max_radius_f, u_hi = static_cast<float>(u_end) + max_radius_f;
+  const float v_lo = -0.5f - max_radius_f, v_hi = static_cast<float>(v_end) + max_radius_f;
+  const size_t wn = static_cast<size_t>(w);
+  for (auto* b : {&s.up_u, &s.up_v, &s.down_u, &s.down_v, &s.hx, &s.hy}) b->assign(wn, 0.0f);
+  s.right_u.assign(wn + 1, 0.0f);
+  s.right_v.assign(wn + 1, 0.0f);
+  float* const rows_u[2] = {s.up_u.data(), s.down_u.data()};  // the "down" of row y is the "up" of row y + 1
+  float* const rows_v[2] = {s.up_v.data(), s.down_v.data()};
+  float* const right_u = s.right_u.data();
+  float* const right_v = s.right_v.data();
+  float* const hx = s.hx.data();
+  float* const hy = s.hy.data();
+  for (int y = 0; y < h; ++y) {
+    const size_t row0 = static_cast<size_t>(y) * w;
+    const float* pu = s.pu.data() + row0;
+    const float* pv = s.pv.data() + row0;
+    const float* pz = s.pz.data() + row0;
+    const float* const up_u = rows_u[y & 1];
+    const float* const up_v = rows_v[y & 1];
+    float* const down_u = rows_u[(y + 1) & 1];
+    float* const down_v = rows_v[(y + 1) & 1];
+    if (y + 1 < h) {
+      neighbour_offsets(pu, pv, pz, pu + w, pv + w, pz + w, down_u, down_v, w, ratio_f);
+    } else {
+      std::fill(down_u, down_u + wn, 0.0f);
+      std::fill(down_v, down_v + wn, 0.0f);
+    }
+    neighbour_offsets(pu, pv, pz, pu + 1, pv + 1, pz + 1, right_u + 1, right_v + 1, w - 1, ratio_f);
+    splat_extents(right_u, up_u, down_u, hx, w, max_radius_f, margin);
+    splat_extents(right_v, up_v, down_v, hy, w, max_radius_f, margin);
+    for (int x = 0; x < w; ++x) {
+      // A box with both half-extents < 0.5 holds at most the point's own nearest pixel: nothing to add.
+      if (hx[x] < 0.5f && hy[x] < 0.5f) continue;
+      const float z = pz[x], u = pu[x], v = pv[x];
+      if (z <= 0.0f) continue;
+      // No box of a point this far outside reaches the image.
+      if (!(u > u_lo && u < u_hi && v > v_lo && v < v_hi)) continue;
+      const int x0 = std::max(0, ceil_to_int(u - hx[x])), x1 = std::min(w - 1, floor_to_int(u + hx[x]));
+      const int y0 = std::max(0, ceil_to_int(v - hy[x])), y1 = std::min(h - 1, floor_to_int(v + hy[x]));
+      if (x0 > x1 || y0 > y1) continue;
+      // A box of only the point's own nearest pixel adds nothing to pass 1.
+      if (x0 == x1 && y0 == y1 && std::abs(x0 - u) <= 0.5f && std::abs(y0 - v) <= 0.5f) continue;
+      const float z_keep_exact = z * (1.0f + ratio_f);
+      const int32_t code = splat_code(static_cast<int32_t>(row0 + x));
+      for (int yy = y0; yy <= y1; ++yy) {
+        float* d = depth + static_cast<size_t>(yy) * w;
+        int32_t* ow = owner + static_cast<size_t>(yy) * w;
+        for (int xx = x0; xx <= x1; ++xx) {
+          const int32_t cur = ow[xx];
+          const bool take_it = cur == kNone || (cur >= 0 ? d[xx] > z_keep_exact : d[xx] > z);
+          if (take_it) {
+            d[xx] = z;
+            ow[xx] = code;
           }
         }
       }
     }
   }
+}
 
-  // Pass 3: resolve owners into colour, coordinates and mask. A splat pixel's coordinate is the point on its
-  // own ray at the owner's new depth: p_world = world_from_new * (z * ((x - cx) / fx, (y - cy) / fy, 1)).
+// Pass 3: resolve owners into colour, coordinates and mask. A splat pixel's coordinate is the point on its
+// own ray at the owner's new depth: p_world = world_from_new * (z * ((x - cx) / fx, (y - cy) / fy, 1)).
+Frame resolve_owners(const Frame& sample, const Rigid3& world_from_new, uint64_t noise_seed, const Scratch& s,
+                     Reproject3dStats& st) {
+  const int w = sample.width(), h = sample.height();
+  const PinholeCamera& cam = sample.camera;
+  const float* depth = s.depth.data();
+  const int32_t* owner = s.owner.data();
   Frame out;
   out.id = sample.id;
   out.camera = cam;
@@ -275,6 +274,27 @@ Frame augment_3d(const Frame& sample, const Perturb3dParams& params, uint64_t no
       om[x] = 255;
     }
   }
+  return out;
+}
+
+}  // namespace
+
+Frame augment_3d(const Frame& sample, const Perturb3dParams& params, uint64_t noise_seed, const AugmentOptions& options,
+                 Reproject3dStats* stats_out) {
+  check_augment_input(sample, "augment 3d");
+  const PinholeCamera& cam = sample.camera;
+  const Rigid3 world_from_new = sample.world_from_cam * params.delta();
+  const Rigid3 new_from_world = world_from_new.inverse();
+  const Eigen::Matrix3d kr = cam.K() * new_from_world.rotation;
+  const Eigen::Vector3d kt = cam.K() * new_from_world.translation;
+  const Projection projection{kr(0, 0), kr(0, 1), kr(0, 2), kt(0),   // u
+                              kr(1, 0), kr(1, 1), kr(1, 2), kt(1),   // v
+                              kr(2, 0), kr(2, 1), kr(2, 2), kt(2)};  // depth
+  Scratch& s = thread_scratch();
+  Reproject3dStats st;
+  project_points(sample, projection, options.near_m, s, st);
+  splat_points(sample.width(), sample.height(), options.splat_depth_ratio, options.splat_max_radius_px, s);
+  Frame out = resolve_owners(sample, world_from_new, noise_seed, s, st);
   if (stats_out) *stats_out = st;
   return out;
 }

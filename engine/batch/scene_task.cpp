@@ -30,6 +30,79 @@ bool evaluation_is_valid(const std::string& name, const fs::path& eval_dir) {
   }
 }
 
+// Trains `entry` into model_dir under the plan's options (continuing a checkpoint unless options.force),
+// passing the run's steps, validations and messages on as task events. The run's last event.
+TrainEvent train_scene(const ScenesPlan& plan, const SceneEntry& entry, const TrainOptions& train,
+                       const fs::path& model_dir, const SceneTaskOptions& options,
+                       const std::function<bool()>& stop_asked) {
+  TrainRequest req;
+  req.scene_dir = entry.dir;
+  req.scene = plan.scene;
+  req.options = train;
+  req.out_dir = model_dir;
+  req.resume = !options.force;  // continues a checkpoint; a fresh run where there is none
+  req.force = options.force;
+  TrainingSession session(req);
+  return run_training_to_end(
+      session,
+      [&](const TrainEvent& ev) {
+        if (!options.on_event) return;
+        SceneTaskEvent se;
+        if (ev.kind == TrainEvent::Kind::kStep || ev.kind == TrainEvent::Kind::kValidation) {
+          se.kind =
+              ev.kind == TrainEvent::Kind::kStep ? SceneTaskEvent::Kind::kTrainStep : SceneTaskEvent::Kind::kValidation;
+          se.train = ev;
+          options.on_event(se);
+        } else if (ev.kind == TrainEvent::Kind::kMessage) {
+          se.message = ev.message;
+          options.on_event(se);
+        }
+      },
+      stop_asked);
+}
+
+// The model in model_dir on the scene's test split (the plan's frames and seed), with a task event as it
+// starts (0 of its frames done) and after each frame.
+EvaluationRun evaluate_scene(const ScenesPlan& plan, const Scene& scene, const fs::path& model_dir,
+                             const std::string& device, const SceneTaskOptions& options,
+                             const std::function<bool()>& stop_asked) {
+  const Model model = Model::load(model_dir, device, "model");
+  EvaluationOptions eo;
+  eo.max_frames = plan.eval_frames;
+  eo.seed = plan.eval_seed;
+  if (options.on_event) {
+    SceneTaskEvent se;
+    se.kind = SceneTaskEvent::Kind::kEvalFrame;
+    const int test = static_cast<int>(scene.frames(Split::kTest).size());
+    se.total = eo.max_frames > 0 ? std::min(eo.max_frames, test) : test;
+    options.on_event(se);
+  }
+  return evaluate_model(
+      scene, model, eo,
+      [&](int done, int total) {
+        if (!options.on_event) return;
+        SceneTaskEvent se;
+        se.kind = SceneTaskEvent::Kind::kEvalFrame;
+        se.done = done;
+        se.total = total;
+        options.on_event(se);
+      },
+      stop_asked);
+}
+
+// The evaluation's files and figures into a fresh folder beside eval_dir, renamed into place: a kill leaves no
+// half-written evaluation that reads as done.
+void put_evaluation_in_place(const fs::path& scene_out, const fs::path& eval_dir, const Scene& scene,
+                             const EvaluationRun& run) {
+  std::error_code ec;
+  const fs::path partial = scene_out / ("eval.partial-" + std::to_string(::getpid()));
+  fs::remove_all(partial, ec);
+  write_evaluation_files(partial, scene, run);
+  write_evaluation_figures(partial, scene, run);
+  fs::rename(partial, eval_dir, ec);
+  if (ec) fail(eval_dir.string(), "cannot put the evaluation in place (" + ec.message() + ")");
+}
+
 }  // namespace
 
 TrainOptions plan_train_options(const ScenesPlan& plan) {
@@ -118,32 +191,9 @@ SceneTaskResult run_scene_task(const ScenesPlan& plan, const fs::path& out, size
       say("model already trained (" + o.model.string() + ")");
       status.train_s = prior.train_s;
     } else {
-      TrainRequest req;
-      req.scene_dir = entry.dir;
-      req.scene = plan.scene;
-      req.options = train;
-      req.out_dir = o.model;
-      req.resume = !options.force;  // continues a checkpoint; a fresh run where there is none
-      req.force = options.force;
       say(std::string(options.force ? "training (replacing the model)" : "training") + " into " + o.model.string());
       const auto t0 = Clock::now();
-      TrainingSession session(req);
-      const TrainEvent last = run_training_to_end(
-          session,
-          [&](const TrainEvent& ev) {
-            if (!options.on_event) return;
-            SceneTaskEvent se;
-            if (ev.kind == TrainEvent::Kind::kStep || ev.kind == TrainEvent::Kind::kValidation) {
-              se.kind = ev.kind == TrainEvent::Kind::kStep ? SceneTaskEvent::Kind::kTrainStep
-                                                           : SceneTaskEvent::Kind::kValidation;
-              se.train = ev;
-              options.on_event(se);
-            } else if (ev.kind == TrainEvent::Kind::kMessage) {
-              se.message = ev.message;
-              options.on_event(se);
-            }
-          },
-          stop_asked);
+      const TrainEvent last = train_scene(plan, entry, train, o.model, options, stop_asked);
       result.trained = true;
       result.train_s = status.train_s = seconds_since(t0);
       if (last.kind == TrainEvent::Kind::kStopped)
@@ -155,37 +205,10 @@ SceneTaskResult run_scene_task(const ScenesPlan& plan, const fs::path& out, size
     say("evaluating the test split into " + o.eval.string());
     const auto t0 = Clock::now();
     const Scene scene = Scene::open(entry.dir, plan.scene);
-    const Model model = Model::load(o.model, train.device, "model");
-    EvaluationOptions eo;
-    eo.max_frames = plan.eval_frames;
-    eo.seed = plan.eval_seed;
-    if (options.on_event) {  // the evaluation starts: 0 of its frames done
-      SceneTaskEvent se;
-      se.kind = SceneTaskEvent::Kind::kEvalFrame;
-      const int test = static_cast<int>(scene.frames(Split::kTest).size());
-      se.total = eo.max_frames > 0 ? std::min(eo.max_frames, test) : test;
-      options.on_event(se);
-    }
-    const EvaluationRun run = evaluate_model(
-        scene, model, eo,
-        [&](int done, int total) {
-          if (!options.on_event) return;
-          SceneTaskEvent se;
-          se.kind = SceneTaskEvent::Kind::kEvalFrame;
-          se.done = done;
-          se.total = total;
-          options.on_event(se);
-        },
-        stop_asked);
+    const EvaluationRun run = evaluate_scene(plan, scene, o.model, train.device, options, stop_asked);
     if (stop_asked()) return finish("stopped", "stopped while evaluating; the next run evaluates again");
     if (run.frames.empty()) fail(entry.dir.string(), "no test frame could be evaluated (TestSplit.txt)");
-    // Into a fresh folder, renamed into place: a kill leaves no half-written evaluation that reads as done.
-    const fs::path partial = o.dir / ("eval.partial-" + std::to_string(::getpid()));
-    fs::remove_all(partial, ec);
-    write_evaluation_files(partial, scene, run);
-    write_evaluation_figures(partial, scene, run);
-    fs::rename(partial, o.eval, ec);
-    if (ec) fail(o.eval.string(), "cannot put the evaluation in place (" + ec.message() + ")");
+    put_evaluation_in_place(o.dir, o.eval, scene, run);
     result.evaluated = true;
     result.eval_s = status.eval_s = seconds_since(t0);
     result.summary = run.summary;

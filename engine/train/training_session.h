@@ -99,6 +99,7 @@ class TrainingSession {
   const TrainRequest& request() const { return request_; }
 
  private:
+  class Run;  // one run's state and its steps, from the folder's lock to the last event (trainer.cpp)
   void run(Job& job);
   void publish(std::shared_ptr<const TrainSnapshot> s);
   TrainRequest request_;

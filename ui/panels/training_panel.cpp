@@ -99,10 +99,11 @@ void apply_event(TrainingHistory& h, const TrainEvent& e) {
   }
 }
 
-TrainingAction draw_training_panel(const TrainingView& view, TrainOptions& options, TrainingPanelState& st) {
-  TrainingAction a;
+namespace {
+
+// Always visible: the preset, the run's buttons, its progress (the budget's time, or the steps).
+void draw_run_controls(const TrainingView& view, TrainOptions& options, TrainingPanelState& st, TrainingAction& a) {
   const TrainingHistory& h = *view.history;
-  // Always visible: preset, the run's buttons, progress.
   ImGui::BeginDisabled(view.running);
   ImGui::SetNextItemWidth(90);
   if (ImGui::Combo("preset", &st.preset, "paper\0cpu\0cpu-table1\0")) {
@@ -149,86 +150,108 @@ TrainingAction draw_training_panel(const TrainingView& view, TrainOptions& optio
     ImGui::SameLine();
     if (ImGui::SmallButton("show frame")) a.show_snapshot_frame = true;
   }
+}
 
+// The training's curves: a 2 x 2 grid of plots when there is room, else one column; they share the height left.
+void draw_curves(const TrainingHistory& h) {
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const bool two = avail.x > 440;
+  const float spacing = ImGui::GetStyle().ItemSpacing.x;
+  const float plot_w = two ? (avail.x - spacing) * 0.5f : avail.x;
+  const float title_h = ImGui::GetTextLineHeightWithSpacing();
+  const int rows = two ? 2 : 4;
+  const float plot_h = std::max(60.0f, (avail.y - rows * (title_h + 2 * ImGui::GetStyle().ItemSpacing.y)) / rows - 2);
+  auto cell = [&](int i, const char* title, const std::vector<PlotSeries>& series, PlotOptions o) {
+    if (two && i % 2 == 1) ImGui::SameLine();
+    o.height_px = plot_h;
+    ImGui::BeginChild(title, ImVec2(plot_w, plot_h + title_h + 2), false,
+                      ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+    draw_plot(title, series, o);
+    ImGui::EndChild();
+  };
+  PlotOptions loss_opts;
+  loss_opts.log_y = true;
+  loss_opts.y_format = "%.3g m";
+  cell(0, "training loss", {{"loss", h.step, h.loss, IM_COL32(90, 180, 255, 255)}}, loss_opts);
+  PlotOptions lr_opts;
+  lr_opts.y_format = "%.1e";
+  lr_opts.y_from_zero = true;
+  cell(1, "learning rate", {{"lr", h.step, h.learning_rate, IM_COL32(250, 190, 60, 255)}}, lr_opts);
+  PlotOptions err_opts;
+  err_opts.y_scale = 100.0;
+  err_opts.y_format = "%.3g cm";
+  err_opts.y_from_zero = true;
+  cell(2, "validation: median coordinate error", {{"error", h.val_step, h.val_error_m, IM_COL32(255, 110, 90, 255)}},
+       err_opts);
+  PlotOptions acc_opts;
+  acc_opts.y_scale = 100.0;
+  acc_opts.y_format = "%.0f%%";
+  acc_opts.y_fixed = true;
+  acc_opts.y_lo = 0;
+  acc_opts.y_hi = 100;
+  cell(3, "validation: within 5 cm / 5 deg", {{"accuracy", h.val_step, h.val_within, IM_COL32(120, 230, 120, 255)}},
+       acc_opts);
+}
+
+// The panel's copy of the training options and where the run goes.
+void draw_options_tab(const TrainingView& view, TrainOptions& options, TrainingPanelState& st) {
+  ImGui::BeginDisabled(view.running);
+  ImGui::TextDisabled("The panel's copy of the training options: Start uses it.");
+  if (edit_options(options)) options.preset = "custom";
+  ImGui::SetNextItemWidth(-100);
+  ImGui::InputText("model folder", st.out_dir, sizeof st.out_dir);
+  ImGui::Checkbox("resume from its checkpoint", &st.resume);
+  ImGui::SameLine();
+  ImGui::Checkbox("replace the model it holds", &st.replace);
+  ImGui::EndDisabled();
+}
+
+// Loading a model folder for browsing, and copying the run's latest checkpoint.
+void draw_models_tab(const TrainingView& view, const TrainOptions& options, TrainingPanelState& st, TrainingAction& a) {
+  const TrainingHistory& h = *view.history;
+  ImGui::TextWrapped("%s", view.model_status.c_str());
+  ImGui::TextUnformatted("Load a model folder (model.json + weights.pt) for browsing:");
+  ImGui::SetNextItemWidth(-110);
+  ImGui::InputText("##modeldir", st.model_dir, sizeof st.model_dir);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(view.model_loading);
+  if (ImGui::Button("Load model")) a.load_model = std::string(st.model_dir);
+  if (ImGui::Button("Load the run's latest checkpoint") && st.out_dir[0]) {
+    std::snprintf(st.model_dir, sizeof st.model_dir, "%s", st.out_dir);
+    a.load_model = std::string(st.model_dir);
+  }
+  ImGui::EndDisabled();
+  ImGui::Separator();
+  ImGui::TextWrapped(
+      "The run writes a checkpoint into its model folder every %d steps and on Stop. Save a copy of "
+      "the latest one to:",
+      options.checkpoint_every);
+  ImGui::SetNextItemWidth(-110);
+  ImGui::InputText("##copydir", st.copy_dir, sizeof st.copy_dir);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(h.last_checkpoint.empty());
+  if (ImGui::Button("Save copy")) a.copy_checkpoint = std::string(st.copy_dir);
+  ImGui::EndDisabled();
+  if (!view.notice.empty()) ImGui::TextWrapped("%s", view.notice.c_str());
+}
+
+}  // namespace
+
+TrainingAction draw_training_panel(const TrainingView& view, TrainOptions& options, TrainingPanelState& st) {
+  TrainingAction a;
+  const TrainingHistory& h = *view.history;
+  draw_run_controls(view, options, st, a);
   if (!ImGui::BeginTabBar("##training_tabs")) return a;
   if (ImGui::BeginTabItem("Curves")) {
-    // A 2 x 2 grid of plots when there is room, else one column; they share the height left.
-    const ImVec2 avail = ImGui::GetContentRegionAvail();
-    const bool two = avail.x > 440;
-    const float spacing = ImGui::GetStyle().ItemSpacing.x;
-    const float plot_w = two ? (avail.x - spacing) * 0.5f : avail.x;
-    const float title_h = ImGui::GetTextLineHeightWithSpacing();
-    const int rows = two ? 2 : 4;
-    const float plot_h = std::max(60.0f, (avail.y - rows * (title_h + 2 * ImGui::GetStyle().ItemSpacing.y)) / rows - 2);
-    auto cell = [&](int i, const char* title, const std::vector<PlotSeries>& series, PlotOptions o) {
-      if (two && i % 2 == 1) ImGui::SameLine();
-      o.height_px = plot_h;
-      ImGui::BeginChild(title, ImVec2(plot_w, plot_h + title_h + 2), false,
-                        ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
-      draw_plot(title, series, o);
-      ImGui::EndChild();
-    };
-    PlotOptions loss_opts;
-    loss_opts.log_y = true;
-    loss_opts.y_format = "%.3g m";
-    cell(0, "training loss", {{"loss", h.step, h.loss, IM_COL32(90, 180, 255, 255)}}, loss_opts);
-    PlotOptions lr_opts;
-    lr_opts.y_format = "%.1e";
-    lr_opts.y_from_zero = true;
-    cell(1, "learning rate", {{"lr", h.step, h.learning_rate, IM_COL32(250, 190, 60, 255)}}, lr_opts);
-    PlotOptions err_opts;
-    err_opts.y_scale = 100.0;
-    err_opts.y_format = "%.3g cm";
-    err_opts.y_from_zero = true;
-    cell(2, "validation: median coordinate error", {{"error", h.val_step, h.val_error_m, IM_COL32(255, 110, 90, 255)}},
-         err_opts);
-    PlotOptions acc_opts;
-    acc_opts.y_scale = 100.0;
-    acc_opts.y_format = "%.0f%%";
-    acc_opts.y_fixed = true;
-    acc_opts.y_lo = 0;
-    acc_opts.y_hi = 100;
-    cell(3, "validation: within 5 cm / 5 deg", {{"accuracy", h.val_step, h.val_within, IM_COL32(120, 230, 120, 255)}},
-         acc_opts);
+    draw_curves(h);
     ImGui::EndTabItem();
   }
   if (ImGui::BeginTabItem("Options")) {
-    ImGui::BeginDisabled(view.running);
-    ImGui::TextDisabled("The panel's copy of the training options: Start uses it.");
-    if (edit_options(options)) options.preset = "custom";
-    ImGui::SetNextItemWidth(-100);
-    ImGui::InputText("model folder", st.out_dir, sizeof st.out_dir);
-    ImGui::Checkbox("resume from its checkpoint", &st.resume);
-    ImGui::SameLine();
-    ImGui::Checkbox("replace the model it holds", &st.replace);
-    ImGui::EndDisabled();
+    draw_options_tab(view, options, st);
     ImGui::EndTabItem();
   }
   if (ImGui::BeginTabItem("Models")) {
-    ImGui::TextWrapped("%s", view.model_status.c_str());
-    ImGui::TextUnformatted("Load a model folder (model.json + weights.pt) for browsing:");
-    ImGui::SetNextItemWidth(-110);
-    ImGui::InputText("##modeldir", st.model_dir, sizeof st.model_dir);
-    ImGui::SameLine();
-    ImGui::BeginDisabled(view.model_loading);
-    if (ImGui::Button("Load model")) a.load_model = std::string(st.model_dir);
-    if (ImGui::Button("Load the run's latest checkpoint") && st.out_dir[0]) {
-      std::snprintf(st.model_dir, sizeof st.model_dir, "%s", st.out_dir);
-      a.load_model = std::string(st.model_dir);
-    }
-    ImGui::EndDisabled();
-    ImGui::Separator();
-    ImGui::TextWrapped(
-        "The run writes a checkpoint into its model folder every %d steps and on Stop. Save a copy of "
-        "the latest one to:",
-        options.checkpoint_every);
-    ImGui::SetNextItemWidth(-110);
-    ImGui::InputText("##copydir", st.copy_dir, sizeof st.copy_dir);
-    ImGui::SameLine();
-    ImGui::BeginDisabled(h.last_checkpoint.empty());
-    if (ImGui::Button("Save copy")) a.copy_checkpoint = std::string(st.copy_dir);
-    ImGui::EndDisabled();
-    if (!view.notice.empty()) ImGui::TextWrapped("%s", view.notice.c_str());
+    draw_models_tab(view, options, st, a);
     ImGui::EndTabItem();
   }
   if (ImGui::BeginTabItem("Log")) {
