@@ -18,7 +18,9 @@
 #include <functional>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.h"
@@ -27,6 +29,23 @@
 namespace scr {
 
 enum class FieldType { kInt, kU64, kDouble, kBool, kText };
+
+// The FieldType of a member's C++ type (what OptionField::get checks its T against).
+template <class T>
+constexpr FieldType field_type_of() {
+  if constexpr (std::is_same_v<T, int>) {
+    return FieldType::kInt;
+  } else if constexpr (std::is_same_v<T, uint64_t>) {
+    return FieldType::kU64;
+  } else if constexpr (std::is_same_v<T, double>) {
+    return FieldType::kDouble;
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return FieldType::kBool;
+  } else {
+    static_assert(std::is_same_v<T, std::string>, "an option field holds int, uint64_t, double, bool or std::string");
+    return FieldType::kText;
+  }
+}
 
 // A number for messages: integers as integers (2000000000, not 2e+09), others with 6 significant digits.
 inline std::string format_number(double v) {
@@ -54,14 +73,22 @@ struct OptionField {
 
   bool is_number() const { return type == FieldType::kInt || type == FieldType::kU64 || type == FieldType::kDouble; }
 
-  // The member itself (T as `type` says).
+  // The member itself; T must be the type `type` names (a mismatch throws std::logic_error naming the key,
+  // instead of reading the member as another type).
   template <class T>
   T& get(S& s) const {
+    check_type<T>();
     return *static_cast<T*>(ref(s));
   }
   template <class T>
   const T& get(const S& s) const {
+    check_type<T>();
     return *static_cast<const T*>(ref(const_cast<S&>(s)));  // read only
+  }
+  template <class T>
+  void check_type() const {
+    if (type != field_type_of<T>())
+      throw std::logic_error(std::string("option field '") + key + "': read as another type than it holds");
   }
   // A number field's value as a double (integers exactly up to 2^53).
   double number(const S& s) const {
@@ -300,7 +327,7 @@ void fields_check(const std::vector<OptionField<S>>& fields, const S& s) {
 // struct, member(&SolverOptions::ransac, &RansacOptions::hypotheses).
 template <class S, class T>
 struct Member {
-  std::function<void*(S&)> ref = nullptr;
+  std::function<void*(S&)> ref;
   Member(T S::*m) : ref([m](S& s) -> void* { return &(s.*m); }) {}  // NOLINT: implicit by design
   explicit Member(std::function<void*(S&)> r) : ref(std::move(r)) {}
 };

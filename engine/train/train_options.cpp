@@ -149,11 +149,12 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     // a 60-pixel receptive field: 36 % of the 168-pixel-high input) at 224x168 (item 55: 0.77 times
     // 256x192's pixels, about 1.3 times the steps in the budget; 84, 72 and 85 % on redkitchen-dev with three
     // seeds where 256x192 gave 76-79 %, 78 % on the room), BatchNorm, bf16 where the CPU has it, batch 16 on
-    // one network of two LibTorch threads, Adam 5e-3 with 100 warm-up steps and a cosine decay, eq. 1
-    // soft-clamped at 0.5 m; 2D augmentation on every sample (scale 0.67-1.5, rotation +-15 deg, shift
-    // +-10 %, ACE's ranges) with colour jitter of +-20 %. No head phase: at equal time it lost 11 points on
-    // redkitchen-dev and did not gain on the room (items 42-44); --buffer-views 6000 turns it on for the
-    // last head_minutes (4) of the budget.
+    // one network of two LibTorch threads in channels-last memory format (item 59: 1.7 times the steps a
+    // second there; 94 % with the seed that reached 72 % without), Adam 5e-3 with 100 warm-up steps and a
+    // cosine decay, eq. 1 soft-clamped at 0.5 m; 2D augmentation on every sample (scale 0.67-1.5, rotation
+    // +-15 deg, shift +-10 %, ACE's ranges) with colour jitter of +-20 %. No head phase: at equal time it lost
+    // 11 points on redkitchen-dev and did not gain on the room (items 42-44); --buffer-views 6000 turns it on
+    // for the last head_minutes (4) of the budget.
     o.preset = "cpu";
     o.model.architecture = kLocal;
     o.model.width = 1.0;
@@ -188,6 +189,7 @@ TrainOptions TrainOptions::preset_options(const std::string& name) {
     o.workers = 1;
     o.torch_threads = 2;
     o.replicas = 1;
+    o.channels_last = true;  // item 59: 1.7 times the steps a second of the default layout on the Zen 4 VM
     o.validate_every = 500;
     o.validation_frames = 40;
     o.checkpoint_every = 500;

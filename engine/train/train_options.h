@@ -73,9 +73,11 @@ struct TrainOptions {
   // fp32 elsewhere and on cuda; resolve_precision in net/model.h). The resolved one is printed and saved
   // in model.json ("precision").
   std::string precision = "auto";
-  bool channels_last = false;  // weights and inputs in channels-last memory format (same values). Off: at
-                               // the cpu preset's 64x48 it measured slower on the CPU in fp32 and no
-                               // faster in bf16 (docs/training.md item 33); cuDNN's bf16 kernels prefer it
+  bool channels_last = false;  // weights and inputs in channels-last memory format (same values). On in
+                               // the cpu preset (its local network: 1.7 times the steps a second on the
+                               // 2-core Zen 4, docs/training.md item 59); off in cpu-table1 (at 64x48 it
+                               // measured slower in fp32 and no faster in bf16, item 33); cuDNN's bf16
+                               // kernels prefer it
   // Data.
   bool augment = true;          // false: the paper's "noaug" ablation
   AugmentOptions augmentation;  // ranges and mix (paper defaults)

@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <map>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -107,6 +109,26 @@ TEST(cli, every_train_flag_reads_back_into_its_field) {
 
 // The config file is read through the same registry: a value of the wrong kind is an error naming the key,
 // not truncated or converted (issue 18: a width of 640.9 or true was taken).
+// A field's member is read only as the type the field holds (the lifted ModelConfig fields included): another
+// type is a logic error naming the key, not a read of an int's bytes as a double.
+TEST(cli, an_option_field_read_as_another_type_throws_naming_its_key) {
+  TrainOptions o = TrainOptions::preset_options("cpu");
+  const OptionField<TrainOptions>* batch = find_field(train_option_fields(), "batch_size");
+  const OptionField<TrainOptions>* width = find_field(train_option_fields(), "input_width");
+  ASSERT_NE(batch, nullptr);
+  ASSERT_NE(width, nullptr);
+  EXPECT_EQ(batch->get<int>(o), o.batch_size);
+  EXPECT_EQ(width->get<int>(o), o.model.input_width);
+  for (const OptionField<TrainOptions>* f : {batch, width}) {
+    try {
+      f->get<double>(o);
+      ADD_FAILURE() << f->key << " read as a double";
+    } catch (const std::logic_error& e) {
+      EXPECT_NE(std::string(e.what()).find(f->key), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(cli, config_values_of_the_wrong_kind_are_errors_naming_the_key) {
   test::TempDir dir;
   for (const std::string& bad : {std::string(R"({"input_width": 640.9})"), std::string(R"({"input_width": true})"),
